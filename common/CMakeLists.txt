@@ -1,0 +1,14 @@
+# Vocabulary shared by every armloop component: joint-space types, typed errors, CLI conventions.
+add_library(common INTERFACE)
+add_library(armloop::common ALIAS common)
+set_target_properties(common PROPERTIES EXPORT_NAME common)
+target_include_directories(common INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/armloop>)
+target_link_libraries(common INTERFACE Eigen3::Eigen)
+target_compile_features(common INTERFACE cxx_std_17)
+install(TARGETS common EXPORT armloopTargets)
+install(FILES joint_vector.h errors.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
+
+armloop_library(cli SOURCES cli.cc HEADERS cli.h PUBLIC_DEPS CLI11::CLI11 common
+                PRIVATE_DEPS spdlog::spdlog)

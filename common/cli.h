@@ -1,0 +1,26 @@
+// Command-line conventions shared by every armloop binary (CLI11):
+//   --help and --version print and exit 0; a bad flag prints the reason and exits 2 (usage error);
+//   --log-level trace|debug|info|warn|error|off sets spdlog's level (default info, on stderr).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+namespace armloop::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the run failed (a fault, a timeout, an I/O error)
+inline constexpr int kExitUsage = 2;    // bad flags or bad input files: nothing was started
+
+// Adds --version and --log-level to `app`. `log_level` receives the chosen level name.
+void add_common_flags(CLI::App& app, const std::string& version, std::string& log_level);
+
+// Parses argv. Returns -1 when the program should go on, or the exit code to return now
+// (0 after --help/--version, kExitUsage after a parse error, with the message on stderr).
+int parse(CLI::App& app, int argc, char** argv);
+
+// Applies a --log-level value to spdlog's default logger (stderr). Throws ConfigError if unknown.
+void apply_log_level(const std::string& level);
+
+}  // namespace armloop::cli

@@ -1,0 +1,30 @@
+// Parameters of the simulated arm: an n-link planar serial arm with point masses at the distal end
+// of each link, moving in a vertical plane. The defaults are the paper's two-link arm (section V).
+//
+// Conventions (docs/architecture.md, "Plant conventions"):
+//   - q_1 is measured from the horizontal x axis, counter-clockwise positive; q_i (i > 1) is the
+//     angle of link i relative to link i-1. Gravity acts along -y, in the arm's plane.
+//   - The payload is an extra point mass at the distal end of the last link (the paper's "point
+//     mass of the second link" goes from m2 = 8 kg to m2 + payload = 16 kg).
+#pragma once
+
+#include <vector>
+
+namespace armloop::plant {
+
+struct ArmParams {
+  std::vector<double> link_lengths{0.5, 0.5};  // l_i [m]; l1 = l2 = 0.5 m, section V
+  std::vector<double> link_masses{10.0, 8.0};  // m_i [kg] at the distal ends; m1 = 10, m2 = 8, §V
+  std::vector<double> viscous_friction{};      // b_i [N·m·s/rad] per joint; empty = none (§II)
+  double gravity = 9.81;                       // g [m/s²], along -y in the plane of motion
+  double dt = 0.002;                           // integration step [s]; RK4 at 0.002 s, section V
+
+  int joint_count() const { return static_cast<int>(link_lengths.size()); }
+
+  // Throws ConfigError naming the first bad value: 1..kMaxJoints links, lengths and masses finite
+  // and > 0, as many masses (and frictions, when given) as links, frictions finite and >= 0,
+  // gravity finite and >= 0, dt finite and > 0.
+  void validate() const;
+};
+
+}  // namespace armloop::plant

@@ -1,0 +1,1 @@
+# Supervisor: scenarios, recording, metrics, figures, the launcher (issues 3, 4).

@@ -1,0 +1,40 @@
+# Tests mirror the source layout: tests/<folder>/<component>_test.cc tests <folder>/<component>.
+include(GoogleTest)
+
+# armloop_test(<name> SOURCES ... DEPS ... [LABELS ...])
+function(armloop_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  armloop_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+armloop_test(arm_params_test SOURCES plant_service/arm_params_test.cc
+             DEPS armloop::plant_core LABELS unit)
+armloop_test(arm_dynamics_test SOURCES plant_service/arm_dynamics_test.cc
+             DEPS armloop::plant_core LABELS unit)
+armloop_test(plant_test SOURCES plant_service/plant_test.cc DEPS armloop::plant_core LABELS unit)
+armloop_test(torque_csv_test SOURCES plant_service/torque_csv_test.cc
+             DEPS armloop::plant_replay LABELS unit)
+armloop_test(dds_types_test SOURCES idl/dds_types_test.cc DEPS armloop::dds_types armloop::common
+             LABELS unit)
+armloop_test(proto_types_test SOURCES idl/proto_types_test.cc DEPS armloop::proto_types
+             LABELS unit)
+armloop_test(cli_test SOURCES common/cli_test.cc DEPS armloop::cli LABELS unit)
+
+add_test(NAME plant_sim_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plant_service/plant_sim_cli_test.sh
+                 $<TARGET_FILE:armloop-plant-sim>)
+set_tests_properties(plant_sim_cli PROPERTIES LABELS "tool" TIMEOUT 60)
+
+# find_package(armloop) from an installed tree, by a tiny consumer project.
+add_test(NAME install_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer)
+set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 600 RUN_SERIAL TRUE)
+
+# Formatting: every C++ file of the project matches .clang-format.
+add_test(NAME clang_format
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(clang_format PROPERTIES LABELS "lint" TIMEOUT 120)
