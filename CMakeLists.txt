@@ -24,6 +24,7 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenSSL REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 add_subdirectory(common)

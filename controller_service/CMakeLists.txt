@@ -1,1 +1,7 @@
-# Controller service: the per-joint neuro-adaptive PID core and its DDS node (issues 3, 4).
+# Controller service: the per-joint controller cores (pure: no DDS, no threads, no I/O).
+armloop_library(controller_core
+  SOURCES pid_gains.cc network_inputs.cc neuro_pid_params.cc neuro_pid.cc fixed_pid.cc
+          computed_torque.cc
+  HEADERS joint_controller.h pid_gains.h pid_law.h sliding_mode.h two_layer_network.h
+          network_inputs.h neuro_pid_params.h neuro_pid.h fixed_pid.h computed_torque.h
+  PUBLIC_DEPS armloop::common armloop::plant_core)

@@ -1,1 +1,22 @@
-# Supervisor: scenarios, recording, metrics, figures, the launcher (issues 3, 4).
+# Supervisor: scenarios, the in-process runner, metrics, records, figures, the launcher.
+
+# Pure core: scenario resolution, reference, runner, metrics (no I/O, no DDS, no threads).
+armloop_library(supervisor_core
+  SOURCES reference.cc run_config.cc controller_factory.cc inprocess_runner.cc metrics.cc
+  HEADERS reference.h run_config.h controller_factory.h inprocess_runner.h metrics.h run_record.h
+  PUBLIC_DEPS armloop::controller_core armloop::plant_core armloop::proto_types)
+
+# Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
+armloop_library(supervisor_io
+  SOURCES scenario_loader.cc run_writer.cc weights_io.cc
+  HEADERS scenario_loader.h run_writer.h weights_io.h
+  PUBLIC_DEPS supervisor_core
+  PRIVATE_DEPS OpenSSL::Crypto)
+
+armloop_executable(armloop
+  SOURCES armloop_main.cc
+  DEPS supervisor_io supervisor_core armloop::cli spdlog::spdlog)
+target_compile_definitions(armloop PRIVATE
+  ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
+install(PROGRAMS plot_run.py compare_runs.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)

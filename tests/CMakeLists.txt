@@ -28,6 +28,10 @@ add_test(NAME plant_sim_cli
                  $<TARGET_FILE:armloop-plant-sim>)
 set_tests_properties(plant_sim_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 
+add_test(NAME plot_scripts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/plot_scripts_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(plot_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
+
 # find_package(armloop) from an installed tree, by a tiny consumer project.
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh

@@ -1,0 +1,26 @@
+// Baseline: the PID law of eq. (3) with constant gains (by default the adaptive PID's initial
+// gains: a triple pole at ω on the nominal inertia). Decentralized, like the neuro-PID.
+#pragma once
+
+#include "controller_service/joint_controller.h"
+#include "controller_service/pid_gains.h"
+#include "controller_service/pid_law.h"
+
+namespace armloop::controller {
+
+class FixedPid final : public JointController {
+ public:
+  // Throws ConfigError if a gain is not finite.
+  explicit FixedPid(const PidGains& gains);
+  JointOutput step(const JointInput& in) override;
+  std::string name() const override { return "fixed_pid"; }
+  std::uint64_t guard_events() const override { return guard_events_; }
+
+ private:
+  PidGains gains_;
+  PidLaw pid_;
+  double last_u_ = 0.0;
+  std::uint64_t guard_events_ = 0;
+};
+
+}  // namespace armloop::controller

@@ -1,0 +1,273 @@
+// armloop: the bench's launcher.
+//   armloop run SCENARIO [--mode inprocess] [--out DIR]   run a scenario, write the run directory
+//   armloop compare RUN...                                 metrics of several runs side by side
+// Exit codes: 0 done, 1 the run failed, 2 bad flags or a bad scenario file (nothing was run).
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "common/cli.h"
+#include "common/errors.h"
+#include "controller_service/neuro_pid.h"
+#include "supervisor/controller_factory.h"
+#include "supervisor/inprocess_runner.h"
+#include "supervisor/metrics.h"
+#include "supervisor/run_writer.h"
+#include "supervisor/scenario_loader.h"
+#include "supervisor/weights_io.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace armloop;
+
+// The figure scripts sit beside this source file in the tree, or under share/armloop installed.
+std::string script_path(const std::string& name) {
+  for (const fs::path& dir : {fs::path(ARMLOOP_SOURCE_DIR) / "supervisor",
+                              fs::path(ARMLOOP_INSTALL_DATADIR) / "armloop"}) {
+    if (fs::exists(dir / name)) return (dir / name).string();
+  }
+  return "";
+}
+
+std::string python() {
+  const char* env = std::getenv("ARMLOOP_PYTHON");
+  return env ? env : "/usr/bin/python3";  // Debian's, which has python3-matplotlib
+}
+
+void draw_figures(const std::string& dir) {
+  const std::string script = script_path("plot_run.py");
+  if (script.empty()) {
+    spdlog::warn("plot_run.py not found: figures skipped");
+    return;
+  }
+  const std::string cmd = python() + " '" + script + "' '" + dir + "' > /dev/null";
+  if (std::system(cmd.c_str()) != 0) spdlog::warn("figures could not be drawn ({})", cmd);
+}
+
+void print_summary(const supervisor::RunConfig& cfg, const supervisor::RunMetrics& m,
+                   const supervisor::RunTiming& t, const std::string& dir) {
+  std::printf("scenario %s  controller %s  %llu steps  %.2f s wall  (%.0f steps/s)\n",
+              cfg.name.c_str(), cfg.controller_label().c_str(),
+              static_cast<unsigned long long>(cfg.steps), t.wall_time_s, t.steps_per_second);
+  std::printf("%5s %11s %11s %11s %11s %11s %8s %10s %11s %11s\n", "joint", "rms [rad]",
+              "max [rad]", "max>tr", "max|u|", "TV(u)", "adapt", "gain drift", "model rms",
+              "persist rms");
+  for (const auto& j : m.joints) {
+    std::printf("%5d %11.3e %11.3e %11.3e %11.1f %11.3e %8.3f %10.3e %11s %11.3e\n", j.joint,
+                j.rms_error, j.max_abs_error, j.max_abs_error_after_transient, j.max_abs_torque,
+                j.torque_total_variation, j.adaptation_active_fraction, j.gain_max_rel_change,
+                j.model_rms_error ? (std::ostringstream() << std::scientific << std::setprecision(3)
+                                                          << *j.model_rms_error)
+                                        .str()
+                                        .c_str()
+                                  : "-",
+                j.persistence_rms_error);
+  }
+  for (const auto& e : m.events) {
+    std::printf("event %-8s %6.3f at t = %.3f s: settle %s\n", e.kind.c_str(), e.value, e.t,
+                e.settle_time_s ? (std::to_string(*e.settle_time_s) + " s").c_str() : "never");
+  }
+  std::printf("run directory: %s\n", dir.c_str());
+}
+
+int run_command(const std::string& scenario_path, const std::string& mode, std::string out_dir,
+                bool figures) {
+  supervisor::RunConfig cfg;
+  try {
+    cfg = supervisor::load_scenario(scenario_path);
+  } catch (const ConfigError& e) {
+    std::cerr << "armloop run: " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+  if (mode != "inprocess") {
+    std::cerr << "armloop run: --mode " << mode
+              << ": only 'inprocess' is built so far (lockstep and freerun come with the "
+                 "distributed run)\n";
+    return cli::kExitUsage;
+  }
+  if (out_dir.empty()) out_dir = "runs/" + cfg.name;
+
+  supervisor::ControllerSet controllers;
+  try {
+    for (int i = 0; i < cfg.joint_count(); ++i) {
+      controllers.push_back(supervisor::make_controller(cfg, i));
+      const auto& spec = cfg.controllers[static_cast<std::size_t>(i)];
+      if (!spec.load_weights.empty()) {
+        auto* pid = dynamic_cast<controller::NeuroPid*>(controllers.back().get());
+        pid->restore(supervisor::load_weights(spec.load_weights, *pid));
+        spdlog::info("joint {}: weights loaded from {}", i + 1, spec.load_weights);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+
+  supervisor::RunRecord record;
+  supervisor::InProcessOptions options;
+  if (isatty(fileno(stderr)))
+    options.progress = [&](std::uint64_t k) {
+      std::fprintf(stderr, "\r[%3d%%] step %llu/%llu", static_cast<int>(100 * k / cfg.steps),
+                   static_cast<unsigned long long>(k), static_cast<unsigned long long>(cfg.steps));
+      if (k == cfg.steps) std::fprintf(stderr, "\n");
+    };
+  const auto start = std::chrono::steady_clock::now();
+  supervisor::run_inprocess(cfg, controllers, record, options);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const supervisor::RunTiming timing{wall, static_cast<double>(cfg.steps) / wall};
+  const supervisor::RunMetrics metrics = supervisor::compute_metrics(cfg, record);
+  try {
+    supervisor::write_run(out_dir, cfg, mode, record, metrics, timing);
+    for (int i = 0; i < cfg.joint_count(); ++i) {
+      const auto& spec = cfg.controllers[static_cast<std::size_t>(i)];
+      if (spec.save_weights.empty()) continue;
+      const auto* pid =
+          dynamic_cast<const controller::NeuroPid*>(controllers[static_cast<std::size_t>(i)].get());
+      supervisor::save_weights(spec.save_weights, *pid, i + 1, cfg.name);
+      spdlog::info("joint {}: weights saved to {}", i + 1, spec.save_weights);
+    }
+  } catch (const InputError& e) {
+    std::cerr << "armloop run: " << e.what() << "\n";
+    return cli::kExitFailure;
+  }
+  if (figures) draw_figures(out_dir);
+  print_summary(cfg, metrics, timing, out_dir);
+  return cli::kExitOk;
+}
+
+google::protobuf::Struct read_summary(const std::string& dir) {
+  const std::string path = dir + "/summary.json";
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open (is " + dir + " a run directory?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  google::protobuf::Struct s;
+  if (!google::protobuf::util::JsonStringToMessage(buffer.str(), &s).ok()) {
+    throw InputError(path + ": not valid JSON");
+  }
+  return s;
+}
+
+int compare_command(const std::vector<std::string>& runs, const std::string& plot) {
+  std::vector<google::protobuf::Struct> summaries;
+  try {
+    for (const auto& r : runs) summaries.push_back(read_summary(r));
+  } catch (const InputError& e) {
+    std::cerr << "armloop compare: " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+  const auto str = [](const google::protobuf::Struct& s, const char* key) {
+    const auto it = s.fields().find(key);
+    return it == s.fields().end() ? std::string("?") : it->second.string_value();
+  };
+  const auto num = [](const google::protobuf::Struct& s, const char* key) -> std::string {
+    const auto it = s.fields().find(key);
+    if (it == s.fields().end() || it->second.has_null_value()) return "-";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3e", it->second.number_value());
+    return buf;
+  };
+  const char* keys[] = {"rms_error",
+                        "max_abs_error_after_transient",
+                        "final_abs_error",
+                        "max_abs_torque",
+                        "torque_total_variation",
+                        "adaptation_active_fraction",
+                        "gain_max_rel_change",
+                        "model_rms_error",
+                        "persistence_rms_error",
+                        "jacobian_sign_agreement"};
+  std::printf("%-32s", "metric");
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    std::printf(" %22s", (str(summaries[r], "scenario") + ":" + str(summaries[r], "controller"))
+                             .substr(0, 22)
+                             .c_str());
+  }
+  std::printf("\n");
+  const auto& first_joints = summaries[0].fields().at("joints").list_value();
+  for (int j = 0; j < first_joints.values_size(); ++j) {
+    for (const char* key : keys) {
+      std::printf("%-32s", ("joint " + std::to_string(j + 1) + " " + key).c_str());
+      for (const auto& s : summaries) {
+        const auto& joints = s.fields().at("joints").list_value();
+        std::printf(" %22s", j < joints.values_size()
+                                 ? num(joints.values(j).struct_value(), key).c_str()
+                                 : "-");
+      }
+      std::printf("\n");
+    }
+  }
+  for (std::size_t e = 0;; ++e) {
+    bool any = false;
+    std::string line = "event " + std::to_string(e + 1) + " settle_time_s";
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%-32s", line.c_str());
+    std::string row = buf;
+    for (const auto& s : summaries) {
+      const auto& events = s.fields().at("events").list_value();
+      std::string cell = "-";
+      if (static_cast<int>(e) < events.values_size()) {
+        any = true;
+        cell = num(events.values(static_cast<int>(e)).struct_value(), "settle_time_s");
+      }
+      std::snprintf(buf, sizeof buf, " %22s", cell.c_str());
+      row += buf;
+    }
+    if (!any) break;
+    std::printf("%s\n", row.c_str());
+  }
+  if (!plot.empty()) {
+    const std::string script = script_path("compare_runs.py");
+    std::string cmd = python() + " '" + script + "' '" + plot + "'";
+    for (const auto& r : runs) cmd += " '" + r + "'";
+    if (script.empty() || std::system((cmd + " > /dev/null").c_str()) != 0) {
+      spdlog::warn("overlay plot could not be drawn");
+    } else {
+      std::printf("overlay: %s\n", plot.c_str());
+    }
+  }
+  return cli::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"armloop: a DDS controller-in-the-loop bench for robot manipulators", "armloop"};
+  std::string log_level = "warn";
+  cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "Run a scenario and write its run directory");
+  std::string scenario, mode = "inprocess", out;
+  bool no_figures = false;
+  run->add_option("SCENARIO", scenario, "Scenario file (protobuf text format)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  run->add_option("--mode", mode, "inprocess (lockstep and freerun: distributed run)")
+      ->check(CLI::IsMember({"inprocess", "lockstep", "freerun"}))
+      ->capture_default_str();
+  run->add_option("--out", out, "Run directory (default runs/<scenario name>)");
+  run->add_flag("--no-figures", no_figures, "Do not draw the figures");
+
+  auto* compare = app.add_subcommand("compare", "Compare the metrics of run directories");
+  std::vector<std::string> runs;
+  std::string plot;
+  compare->add_option("RUN", runs, "Run directories")->required();
+  compare->add_option("--plot", plot, "Write an overlay plot of the tracking errors here");
+
+  if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
+  cli::apply_log_level(log_level);
+  if (*run) return run_command(scenario, mode, out, !no_figures);
+  return compare_command(runs, plot);
+}

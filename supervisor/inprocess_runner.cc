@@ -1,0 +1,97 @@
+#include "supervisor/inprocess_runner.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plant_service/plant.h"
+#include "plant_service/sensor.h"
+
+namespace armloop::supervisor {
+
+void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& record,
+                   const InProcessOptions& options) {
+  const int n = cfg.joint_count();
+  const double dt = cfg.dt();
+  plant::Plant plant(cfg.arm, cfg.q0, cfg.qdot0, cfg.initial_payload_kg);
+  plant::Sensor sensor({cfg.measurement.q_noise_rad, cfg.measurement.qdot_noise_rad_s,
+                        cfg.measurement.q_quantum_rad, cfg.seed});
+
+  record = RunRecord{};
+  record.joint_count = n;
+  record.steps_expected = cfg.steps;
+  record.steps.reserve(cfg.steps);
+  record.joints.reserve(cfg.steps * static_cast<std::size_t>(n));
+  for (const auto& c : controllers) record.controller.push_back(c->name());
+
+  controller::ArmSignals arm;
+  JointVector q_d_next, tau(n);
+  std::size_t next_event = 0;
+  const std::uint64_t progress_every = std::max<std::uint64_t>(1, cfg.steps / 10);
+
+  for (std::uint64_t k = 0; k < cfg.steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    while (next_event < cfg.events.size() && cfg.events[next_event].step == k) {
+      const EventSpec& e = cfg.events[next_event++];
+      if (e.kind == EventSpec::Kind::kPayload) plant.set_payload(e.value);
+      record.events.push_back({k, t, "payload", e.value, 0});
+    }
+    const plant::PlantState& state = plant.state();
+    sensor.measure(state.q, state.qdot, arm.q, arm.qdot);
+    cfg.reference.position(t, arm.q_d);
+    cfg.reference.velocity(t, arm.qdot_d);
+    cfg.reference.acceleration(t, arm.qddot_d);
+    cfg.reference.position(t + dt, q_d_next);
+
+    record.steps.push_back({k, t, state.payload_kg});
+    for (int i = 0; i < n; ++i) {
+      controller::JointInput in;
+      in.step = k;
+      in.q = arm.q[i];
+      in.qdot = arm.qdot[i];
+      in.q_d = arm.q_d[i];
+      in.q_d_next = q_d_next[i];
+      in.arm = &arm;
+      const controller::JointOutput out = controllers[static_cast<std::size_t>(i)]->step(in);
+      double u = out.u;
+      if (cfg.torque_limit) u = std::clamp(u, -*cfg.torque_limit, *cfg.torque_limit);
+      tau[i] = u;
+      JointRow row;
+      row.q = state.q[i];
+      row.qdot = state.qdot[i];
+      row.q_meas = arm.q[i];
+      row.qdot_meas = arm.qdot[i];
+      row.q_d = arm.q_d[i];
+      row.q_hat = out.q_hat_next;
+      row.u = u;
+      row.k1 = out.k1;
+      row.k2 = out.k2;
+      row.k3 = out.k3;
+      row.adapt = out.adaptation_active;
+      row.e_m = out.model_error;
+      row.e_u = out.command_error;
+      row.sens_model = out.model_sensitivity;
+      row.sens_true = controller::kNoValue;
+      record.joints.push_back(row);
+    }
+    if (options.true_sensitivity) {
+      // ∂q_i(k+1)/∂u_i(k) of the true plant, central difference with ±1 N·m (q(k+1) is smooth in
+      // u over one step, so the step size hardly matters; 1 N·m keeps round-off far below it).
+      const std::size_t base = record.joints.size() - static_cast<std::size_t>(n);
+      for (int i = 0; i < n; ++i) {
+        plant::Plant plus = plant, minus = plant;
+        JointVector tp = tau, tm = tau;
+        tp[i] += 1.0;
+        tm[i] -= 1.0;
+        plus.step(tp);
+        minus.step(tm);
+        record.joints[base + static_cast<std::size_t>(i)].sens_true =
+            (plus.state().q[i] - minus.state().q[i]) / 2.0;
+      }
+    }
+    plant.step(tau);
+    if (options.progress && (k + 1) % progress_every == 0) options.progress(k + 1);
+  }
+  for (const auto& c : controllers) record.guard_events.push_back(c->guard_events());
+}
+
+}  // namespace armloop::supervisor

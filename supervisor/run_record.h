@@ -1,0 +1,53 @@
+// What a run records, in memory: one row per step, one JointRow per joint and step. Filled by a
+// runner (in-process here; the supervisor from DDS samples later) with storage reserved up front.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace armloop::supervisor {
+
+struct JointRow {
+  double q = 0, qdot = 0;            // true state at k [rad, rad/s]
+  double q_meas = 0, qdot_meas = 0;  // what the controller saw
+  double q_d = 0;                    // reference at k
+  double q_hat = 0;                  // prediction of q(k+1) made at k (NaN: no model)
+  double u = 0;                      // torque applied over [t_k, t_k+1)
+  double k1 = 0, k2 = 0, k3 = 0;
+  bool adapt = false;
+  double e_m = 0, e_u = 0;  // model error e_m(k), virtual command error e*_u(k+1)
+  double sens_model = 0;    // ∂q̂(k+1)/∂u(k)
+  double sens_true = 0;     // the plant's ∂q(k+1)/∂u(k) (in-process analysis)
+};
+
+struct StepRow {
+  std::uint64_t step = 0;
+  double t = 0;
+  double payload_kg = 0;
+};
+
+struct EventRow {
+  std::uint64_t step = 0;
+  double t = 0;
+  std::string kind;
+  double value = 0;
+  int joint = 0;
+};
+
+struct RunRecord {
+  int joint_count = 0;
+  std::uint64_t steps_expected = 0;
+  std::vector<StepRow> steps;
+  std::vector<JointRow> joints;  // steps.size() * joint_count, row-major by step
+  std::vector<EventRow> events;
+  std::vector<std::string> controller;  // label per joint
+  std::uint64_t samples_lost = 0;
+  std::vector<std::uint64_t> guard_events;  // per joint
+
+  const JointRow& at(std::size_t step, int joint) const {
+    return joints[step * static_cast<std::size_t>(joint_count) + static_cast<std::size_t>(joint)];
+  }
+};
+
+}  // namespace armloop::supervisor

@@ -1,0 +1,86 @@
+#include "supervisor/weights_io.h"
+
+#include <google/protobuf/text_format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "common/errors.h"
+#include "idl/record.pb.h"
+
+namespace armloop::supervisor {
+namespace {
+
+template <typename Matrix>
+void put(const Matrix& m, google::protobuf::RepeatedField<double>* out) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) out->Add(m(r, c));
+  }
+}
+
+template <typename Matrix>
+void get(const google::protobuf::RepeatedField<double>& in, Matrix& m, const std::string& path,
+         const char* field) {
+  if (in.size() != m.size()) {
+    throw InputError(path + ": " + field + " has " + std::to_string(in.size()) +
+                     " values, expected " + std::to_string(m.size()));
+  }
+  int i = 0;
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) m(r, c) = in[i++];
+  }
+}
+
+}  // namespace
+
+void save_weights(const std::string& path, const controller::NeuroPid& pid, int joint,
+                  const std::string& scenario) {
+  record::WeightsCheckpoint ckpt;
+  const auto& l = pid.learned();
+  ckpt.set_variant(pid.params().variant);
+  ckpt.set_joint(static_cast<unsigned>(joint));
+  ckpt.set_hidden_units(controller::kHiddenUnits);
+  ckpt.set_phi_inputs(controller::DelayOrders::kPhiInputs);
+  ckpt.set_psi_inputs(controller::DelayOrders::kPsiInputs);
+  put(l.phi.w1, ckpt.mutable_phi_w1());
+  put(l.phi.w2, ckpt.mutable_phi_w2());
+  put(l.psi.w1, ckpt.mutable_psi_w1());
+  put(l.psi.w2, ckpt.mutable_psi_w2());
+  put(l.gains, ckpt.mutable_gains());
+  put(l.theta, ckpt.mutable_theta());
+  ckpt.set_scenario(scenario);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(ckpt, &text);
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw InputError(path + ": cannot write the weight checkpoint");
+}
+
+controller::NeuroPid::Learned load_weights(const std::string& path,
+                                           const controller::NeuroPid& pid) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the weight checkpoint");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  record::WeightsCheckpoint ckpt;
+  if (!google::protobuf::TextFormat::ParseFromString(buffer.str(), &ckpt)) {
+    throw InputError(path + ": not a WeightsCheckpoint in text format");
+  }
+  if (ckpt.variant() != pid.params().variant) {
+    throw InputError(path + ": weights of variant '" + ckpt.variant() + "', the controller is '" +
+                     pid.params().variant + "'");
+  }
+  controller::NeuroPid::Learned l = pid.learned();
+  get(ckpt.phi_w1(), l.phi.w1, path, "phi_w1");
+  get(ckpt.phi_w2(), l.phi.w2, path, "phi_w2");
+  get(ckpt.psi_w1(), l.psi.w1, path, "psi_w1");
+  get(ckpt.psi_w2(), l.psi.w2, path, "psi_w2");
+  get(ckpt.gains(), l.gains, path, "gains");
+  get(ckpt.theta(), l.theta, path, "theta");
+  if (!l.phi.all_finite() || !l.psi.all_finite() || !l.gains.allFinite()) {
+    throw InputError(path + ": non-finite weights");
+  }
+  return l;
+}
+
+}  // namespace armloop::supervisor
