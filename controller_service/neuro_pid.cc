@@ -13,9 +13,9 @@ inline bool finite(double x) { return std::isfinite(x); }
 
 NeuroPid::NeuroPid(const NeuroPidParams& params)
     : params_(params),
-      surface_m_(params.lambda_m, params.dt),
-      surface_h_(params.lambda_h, params.dt),
-      surface_c_(params.lambda_u, params.dt) {
+      surface_m_(params.lambda_m, params.surface_per_step ? 1.0 : params.dt),
+      surface_h_(params.lambda_h, params.surface_per_step ? 1.0 : params.dt),
+      surface_c_(params.lambda_u, params.surface_per_step ? 1.0 : params.dt) {
   params_.validate();
   std::mt19937_64 rng(params_.seed);
   learned_.phi.randomize(rng, params_.init_weight_scale);

@@ -39,6 +39,8 @@ NeuroPidParams NeuroPidParams::normalized() {
   p.stop_rule = StopRule::kModelError;
   p.takeover = Takeover::kFreeze;
   p.normalized_units = true;
+  p.surface_per_step = true;
+  p.alpha_u = 2e-2;  // re-tuned for normalized units (the paper's 8e-3 is ablated in method.md)
   return p;
 }
 

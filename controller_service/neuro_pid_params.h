@@ -63,6 +63,7 @@ struct NeuroPidParams {
   StopRule stop_rule = StopRule::kPaper;
   Takeover takeover = Takeover::kFreeze;
   bool normalized_units = false;   // errors, inputs and gains in the units below instead of SI
+  bool surface_per_step = false;   // ė in eqs. 13-14 per step (T = 1) instead of per second (dt)
   double error_scale = 0.01;       // [rad] one unit of tracking error (normalized units)
   double output_scale = 1e-4;      // [rad] one unit of network output (kResidual)
   double qdot_scale = 5.0;         // [rad/s] one unit of q̇ at the network input (normalized)

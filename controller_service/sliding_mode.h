@@ -21,11 +21,12 @@ inline double log_sigmoid_derivative(double x) {
   return f * (1.0 - f);
 }
 
-// S = ė + λ e (eqs. 13, 14), with ė the backward difference (e(k) - e(k-1)) / dt. The first
-// value has ė = 0 (no previous error yet).
+// S = ė + λ e (eqs. 13, 14), with ė the backward difference (e(k) - e(k-1)) / T. T is the step
+// dt [s] when the surface is read in continuous time (ė per second), or 1 when it is read per
+// sample (ė per step) — an open choice of the paper (docs/method.md). The first value has ė = 0.
 class SlidingSurface {
  public:
-  SlidingSurface(double lambda, double dt) : lambda_(lambda), dt_(dt) {}
+  SlidingSurface(double lambda, double time_unit) : lambda_(lambda), dt_(time_unit) {}
   double update(double e) {
     const double e_dot = has_previous_ ? (e - previous_) / dt_ : 0.0;
     previous_ = e;

@@ -134,8 +134,11 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
       if (spec.save_weights.empty()) continue;
       const auto* pid =
           dynamic_cast<const controller::NeuroPid*>(controllers[static_cast<std::size_t>(i)].get());
-      supervisor::save_weights(spec.save_weights, *pid, i + 1, cfg.name);
-      spdlog::info("joint {}: weights saved to {}", i + 1, spec.save_weights);
+      const fs::path target = fs::path(spec.save_weights).is_absolute()
+                                  ? fs::path(spec.save_weights)
+                                  : fs::path(out_dir) / spec.save_weights;
+      supervisor::save_weights(target.string(), *pid, i + 1, cfg.name);
+      spdlog::info("joint {}: weights saved to {}", i + 1, target.string());
     }
   } catch (const InputError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";

@@ -329,7 +329,13 @@ RunConfig resolve_scenario(const pb::Scenario& s, const std::string& base_dir,
               q.stop_rule = controller::parse_stop_rule(value);
             else if (key == "takeover")
               q.takeover = controller::parse_takeover(value);
-            else if (key == "units") {
+            else if (key == "surface_time") {
+              if (value != "second" && value != "step") {
+                throw ConfigError("surface_time: unknown option '" + value +
+                                  "' (one of: second, step)");
+              }
+              q.surface_per_step = value == "step";
+            } else if (key == "units") {
               if (value != "si" && value != "normalized") {
                 throw ConfigError("units: unknown option '" + value + "' (one of: si, normalized)");
               }
@@ -337,7 +343,7 @@ RunConfig resolve_scenario(const pb::Scenario& s, const std::string& base_dir,
             } else {
               throw ConfigError("unknown option '" + key +
                                 "' (gain_sign, gain_form, hidden_rule, predictor, sensitivity, "
-                                "stop_rule, takeover, units)");
+                                "stop_rule, takeover, units, surface_time)");
             }
           }
           for (const auto& [key, value] : np.scale()) {
@@ -363,8 +369,16 @@ RunConfig resolve_scenario(const pb::Scenario& s, const std::string& base_dir,
         } catch (const ConfigError& e) {
           r.fail(s, "controller", ci, np_path, e.what());
         }
-        spec.load_weights = r.path_of(np.load_weights());
-        spec.save_weights = r.path_of(np.save_weights());
+        // "{joint}" in a path stands for the joint number, so one entry serves every joint.
+        const auto per_joint_path = [j](std::string path) {
+          const std::string token = "{joint}";
+          for (auto at = path.find(token); at != std::string::npos; at = path.find(token)) {
+            path.replace(at, token.size(), std::to_string(j + 1));
+          }
+          return path;
+        };
+        spec.load_weights = r.path_of(per_joint_path(np.load_weights()));
+        spec.save_weights = per_joint_path(np.save_weights());  // relative to the run directory
         break;
       }
       case pb::JointController::KIND_NOT_SET:

@@ -23,6 +23,13 @@ armloop_test(proto_types_test SOURCES idl/proto_types_test.cc DEPS armloop::prot
              LABELS unit)
 armloop_test(cli_test SOURCES common/cli_test.cc DEPS armloop::cli LABELS unit)
 
+armloop_test(scenario_loader_test SOURCES supervisor/scenario_loader_test.cc
+             DEPS armloop::supervisor_io LABELS unit)
+armloop_test(inprocess_runner_test SOURCES supervisor/inprocess_runner_test.cc
+             DEPS armloop::supervisor_io LABELS unit)
+target_compile_definitions(scenario_loader_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(inprocess_runner_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_test(NAME plant_sim_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plant_service/plant_sim_cli_test.sh
                  $<TARGET_FILE:armloop-plant-sim>)
