@@ -1,0 +1,146 @@
+// Regression: the metrics of every shipped paper scenario, as measured when they were last
+// reviewed (docs/method.md has the full table). Runs are deterministic; the relative tolerance of
+// 1e-6 only absorbs floating-point differences between compilers and optimization levels. A
+// change that moves these numbers must update them here and in docs/method.md, and say why.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "controller_service/neuro_pid.h"
+#include "supervisor/controller_factory.h"
+#include "supervisor/inprocess_runner.h"
+#include "supervisor/metrics.h"
+#include "supervisor/scenario_loader.h"
+#include "supervisor/weights_io.h"
+
+namespace armloop::supervisor {
+namespace {
+
+struct Expected {
+  const char* scenario;
+  double rms[2];                  // rms_error per joint [rad]
+  double max_after_transient[2];  // max_abs_error_after_transient per joint [rad]
+};
+
+constexpr Expected kExpected[] = {
+    {"generalization-computed_torque",
+     {4.9929480989538945e-05, 0.00011247802439970817},
+     {9.5458555634087006e-05, 0.0002090811902443479}},
+    {"generalization-fixed_pid-w10",
+     {0.0053238377592453165, 0.0094085910310048263},
+     {0.0080487622599290098, 0.0223152052046931}},
+    {"generalization-fixed_pid",
+     {0.00075600829422387906, 0.0014856353546268766},
+     {0.0011114737139790165, 0.0035286384836555884}},
+    {"generalization-normalized",
+     {0.002086159191637084, 0.0031949036417744494},
+     {0.0033071370599925265, 0.0062473779720241263}},
+    {"generalization",
+     {0.00075600829422054036, 0.0014856353606622638},
+     {0.0011114737139646946, 0.0035286384987488484}},
+    {"mismatch-computed_torque",
+     {0.034273697145684096, 0.034278014939339761},
+     {0.0001280463839967716, 0.00012760539706468954}},
+    {"mismatch-fixed_pid-w10",
+     {0.034624311473808712, 0.026305983360666797},
+     {0.038973345222534039, 0.042985176716275636}},
+    {"mismatch-fixed_pid",
+     {0.024240855655443573, 0.018275937569599696},
+     {0.0032375019632542301, 0.0030062208442026561}},
+    {"mismatch-normalized",
+     {0.019255587751623626, 0.016083302523038485},
+     {0.0057799973693855033, 0.0090602240412859247}},
+    {"mismatch",
+     {0.024240855655443573, 0.018275937569599696},
+     {0.0032375019632542301, 0.0030062208442026561}},
+    {"noisy-computed_torque",
+     {0.013007383269264559, 0.018208333779745709},
+     {0.021307740339059245, 0.036151594365186113}},
+    {"noisy-fixed_pid-w10",
+     {0.0053356122313604169, 0.0022666131170942074},
+     {0.010587593961745689, 0.0055123491169018768}},
+    {"noisy-fixed_pid",
+     {0.00074653943454874134, 0.00036940890631532547},
+     {0.0023939789686087815, 0.00089881912547151721}},
+    {"noisy-normalized",
+     {0.0017022651765269733, 0.0016630267496802703},
+     {0.0048030563689894779, 0.0036277363573393728}},
+    {"noisy",
+     {0.0007465394341572316, 0.00036940889835135213},
+     {0.0023939789503676437, 0.00089881916650380589}},
+    {"nominal-computed_torque",
+     {3.5658809856862706e-05, 7.0609825389307386e-05},
+     {6.2676220628832269e-05, 0.00012771882993989347}},
+    {"nominal-fixed_pid-w10",
+     {0.0036997648439303578, 0.001701452075188709},
+     {0.005860497299741696, 0.0026473256304934134}},
+    {"nominal-fixed_pid",
+     {0.00048167035365658016, 0.00026301285622394967},
+     {0.00076202400175828799, 0.00036261632238820951}},
+    {"nominal-normalized",
+     {0.0014000415664437837, 0.0013531775152632868},
+     {0.0027337772976754326, 0.0020988892123010583}},
+    {"nominal",
+     {0.00048167035365656835, 0.00026301285622393276},
+     {0.00076202400175828799, 0.00036261632238820951}},
+    {"payload-computed_torque",
+     {0.013013911108603003, 0.01822920556102884},
+     {0.021254548578006793, 0.036119742871901783}},
+    {"payload-fixed_pid-w10",
+     {0.0053355293787506449, 0.0022664056663849754},
+     {0.010582304985112811, 0.0055046402801583183}},
+    {"payload-fixed_pid",
+     {0.00074632219110018136, 0.00036926105836543977},
+     {0.0023776345000796999, 0.00090255576381181868}},
+    {"payload-normalized",
+     {0.0017018230999160833, 0.0016643664910471739},
+     {0.0048114259838193674, 0.0036621809375960712}},
+    {"payload",
+     {0.00074632219109919094, 0.00036926105833065504},
+     {0.0023776345000796999, 0.00090255576381181868}},
+};
+
+constexpr double kRelTol = 1e-6;
+
+class ShippedScenarioTest : public ::testing::TestWithParam<Expected> {};
+
+TEST_P(ShippedScenarioTest, MetricsMatchTheReviewedValues) {
+  const Expected& e = GetParam();
+  const auto path = std::filesystem::path(ARMLOOP_SOURCE_DIR) / "supervisor" / "scenarios" /
+                    (std::string(e.scenario) + ".textproto");
+  const RunConfig cfg = load_scenario(path.string());
+  ControllerSet controllers;
+  for (int i = 0; i < cfg.joint_count(); ++i) {
+    controllers.push_back(make_controller(cfg, i));
+    const auto& spec = cfg.controllers[static_cast<std::size_t>(i)];
+    if (!spec.load_weights.empty()) {
+      auto* pid = dynamic_cast<controller::NeuroPid*>(controllers.back().get());
+      pid->restore(load_weights(spec.load_weights, *pid));
+    }
+  }
+  RunRecord record;
+  InProcessOptions options;
+  options.true_sensitivity = false;  // analysis only: no effect on the loop
+  run_inprocess(cfg, controllers, record, options);
+  const RunMetrics m = compute_metrics(cfg, record);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(m.joints[i].rms_error, e.rms[i], kRelTol * e.rms[i]) << "joint " << i + 1;
+    EXPECT_NEAR(m.joints[i].max_abs_error_after_transient, e.max_after_transient[i],
+                kRelTol * e.max_after_transient[i])
+        << "joint " << i + 1;
+    EXPECT_TRUE(std::isfinite(m.joints[i].torque_total_variation));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, ShippedScenarioTest, ::testing::ValuesIn(kExpected),
+                         [](const ::testing::TestParamInfo<Expected>& param_info) {
+                           std::string name = param_info.param.scenario;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace armloop::supervisor
