@@ -35,8 +35,8 @@ struct SignalScales {
   double bias = 0.0;  // value of the bias input
 };
 
-// The joint's recent q, q̇, u (lag 0 = newest). Before k = 2 the missing past repeats the oldest
-// value seen (the arm is taken to have been where it started).
+// The joint's recent q, q̇, u (lag 0 = newest). Before k = 2 the missing past of q and q̇ repeats
+// the first sample (the arm is taken to have been where it started) and past torques are 0.
 class JointHistory {
  public:
   // Shifts in q(k), q̇(k); u(k) is set separately once the PID has computed it.

@@ -33,6 +33,23 @@ target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${
 target_compile_definitions(scenario_loader_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(inprocess_runner_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+armloop_test(two_layer_network_test SOURCES controller_service/two_layer_network_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(sliding_mode_test SOURCES controller_service/sliding_mode_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(network_inputs_test SOURCES controller_service/network_inputs_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(pid_law_test SOURCES controller_service/pid_law_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(pid_gains_test SOURCES controller_service/pid_gains_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(neuro_pid_test SOURCES controller_service/neuro_pid_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(fixed_pid_test SOURCES controller_service/fixed_pid_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(computed_torque_test SOURCES controller_service/computed_torque_test.cc
+             DEPS armloop::controller_core LABELS unit)
+
 add_test(NAME plant_sim_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plant_service/plant_sim_cli_test.sh
                  $<TARGET_FILE:armloop-plant-sim>)
