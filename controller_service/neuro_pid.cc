@@ -106,6 +106,9 @@ bool NeuroPid::stop_rule_allows(double tracking_next, double error, double e_m) 
              std::abs(error) <= params_.stop_error_band;
     case StopRule::kModelError:
       return finite(e_m) && std::abs(e_m) <= params_.stop_model_band;
+    case StopRule::kBand:
+      return std::abs(tracking_next) <= params_.stop_model_band && finite(e_m) &&
+             std::abs(e_m) <= params_.stop_model_band;
     case StopRule::kNever:
       break;
   }

@@ -36,7 +36,7 @@ NeuroPidParams NeuroPidParams::normalized() {
   p.hidden_rule = HiddenRule::kGradient;
   p.predictor = Predictor::kResidual;
   p.sensitivity = Sensitivity::kNominal;
-  p.stop_rule = StopRule::kModelError;
+  p.stop_rule = StopRule::kBand;
   p.takeover = Takeover::kFreeze;
   p.normalized_units = true;
   p.surface_per_step = true;
@@ -98,6 +98,7 @@ StopRule parse_stop_rule(const std::string& s) {
   return parse_option<StopRule>(s, "stop_rule",
                                 {{"paper", StopRule::kPaper},
                                  {"model_error", StopRule::kModelError},
+                                 {"band", StopRule::kBand},
                                  {"never", StopRule::kNever}});
 }
 Takeover parse_takeover(const std::string& s) {

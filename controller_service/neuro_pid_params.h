@@ -29,8 +29,11 @@ enum class Predictor { kNetwork, kResidual, kPersistence };
 enum class Sensitivity { kNetwork, kNominal };
 // When adaptation stops. kPaper: |q_d(k+1) - q̂(k+1)| > stop_model_band or |ε(k)| >
 // stop_error_band (section V as printed). kModelError: |e_m(k)| > stop_model_band (the paper's
-// stated intent: stop while the model approximates poorly). kNever.
-enum class StopRule { kPaper, kModelError, kNever };
+// stated intent: stop while the model approximates poorly). kBand: |q_d(k+1) - q̂(k+1)| >
+// stop_model_band or |e_m(k)| > stop_model_band: the printed rule's first half, which keeps the
+// gains still through large transients, without the second (|ε| <= 1 mrad almost never holds).
+// kNever.
+enum class StopRule { kPaper, kModelError, kBand, kNever };
 // What drives u while adaptation is stopped. kFreeze: the PID keeps the gains it has (frozen).
 // kFixedGains: the PID switches to the initial gains K0 (and back when adaptation resumes).
 enum class Takeover { kFreeze, kFixedGains };

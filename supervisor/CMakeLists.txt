@@ -8,8 +8,8 @@ armloop_library(supervisor_core
 
 # Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
 armloop_library(supervisor_io
-  SOURCES scenario_loader.cc run_writer.cc weights_io.cc
-  HEADERS scenario_loader.h run_writer.h weights_io.h
+  SOURCES scenario_loader.cc run_writer.cc weights_io.cc controller_setup.cc
+  HEADERS scenario_loader.h run_writer.h weights_io.h controller_setup.h
   PUBLIC_DEPS supervisor_core
   PRIVATE_DEPS OpenSSL::Crypto)
 

@@ -13,17 +13,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "common/cli.h"
 #include "common/errors.h"
 #include "controller_service/neuro_pid.h"
-#include "supervisor/controller_factory.h"
+#include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/metrics.h"
 #include "supervisor/run_writer.h"
 #include "supervisor/scenario_loader.h"
-#include "supervisor/weights_io.h"
 
 namespace {
 
@@ -81,10 +81,10 @@ void print_summary(const supervisor::RunConfig& cfg, const supervisor::RunMetric
 }
 
 int run_command(const std::string& scenario_path, const std::string& mode, std::string out_dir,
-                bool figures) {
+                bool figures, std::optional<std::uint64_t> seed) {
   supervisor::RunConfig cfg;
   try {
-    cfg = supervisor::load_scenario(scenario_path);
+    cfg = supervisor::load_scenario(scenario_path, seed);
   } catch (const ConfigError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
     return cli::kExitUsage;
@@ -99,15 +99,7 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
 
   supervisor::ControllerSet controllers;
   try {
-    for (int i = 0; i < cfg.joint_count(); ++i) {
-      controllers.push_back(supervisor::make_controller(cfg, i));
-      const auto& spec = cfg.controllers[static_cast<std::size_t>(i)];
-      if (!spec.load_weights.empty()) {
-        auto* pid = dynamic_cast<controller::NeuroPid*>(controllers.back().get());
-        pid->restore(supervisor::load_weights(spec.load_weights, *pid));
-        spdlog::info("joint {}: weights loaded from {}", i + 1, spec.load_weights);
-      }
-    }
+    controllers = supervisor::build_controllers(cfg);
   } catch (const std::exception& e) {
     std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
     return cli::kExitUsage;
@@ -130,15 +122,9 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   try {
     supervisor::write_run(out_dir, cfg, mode, record, metrics, timing);
     for (int i = 0; i < cfg.joint_count(); ++i) {
-      const auto& spec = cfg.controllers[static_cast<std::size_t>(i)];
-      if (spec.save_weights.empty()) continue;
-      const auto* pid =
-          dynamic_cast<const controller::NeuroPid*>(controllers[static_cast<std::size_t>(i)].get());
-      const fs::path target = fs::path(spec.save_weights).is_absolute()
-                                  ? fs::path(spec.save_weights)
-                                  : fs::path(out_dir) / spec.save_weights;
-      supervisor::save_weights(target.string(), *pid, i + 1, cfg.name);
-      spdlog::info("joint {}: weights saved to {}", i + 1, target.string());
+      const std::string saved = supervisor::save_controller_weights(
+          cfg, i, *controllers[static_cast<std::size_t>(i)], out_dir);
+      if (!saved.empty()) spdlog::info("joint {}: weights saved to {}", i + 1, saved);
     }
   } catch (const InputError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
@@ -262,6 +248,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--out", out, "Run directory (default runs/<scenario name>)");
   run->add_flag("--no-figures", no_figures, "Do not draw the figures");
+  std::optional<std::uint64_t> seed;
+  run->add_option("--seed", seed,
+                  "Replace the scenario's seed (initial weights, measurement noise)");
 
   auto* compare = app.add_subcommand("compare", "Compare the metrics of run directories");
   std::vector<std::string> runs;
@@ -271,6 +260,6 @@ int main(int argc, char** argv) {
 
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
-  if (*run) return run_command(scenario, mode, out, !no_figures);
+  if (*run) return run_command(scenario, mode, out, !no_figures, seed);
   return compare_command(runs, plot);
 }

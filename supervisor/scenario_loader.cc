@@ -54,7 +54,7 @@ void index_trees(const Message& msg, const TextFormat::ParseInfoTree* tree,
 
 }  // namespace
 
-RunConfig load_scenario(const std::string& path) {
+RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> seed) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the scenario file");
   std::stringstream buffer;
@@ -69,6 +69,8 @@ RunConfig load_scenario(const std::string& path) {
   if (!parser.ParseFromString(buffer.str(), &proto)) {
     throw ConfigError(path + ":" + (errors.first().empty() ? "1: parse error" : errors.first()));
   }
+
+  if (seed) proto.set_seed(*seed);
 
   std::map<const Message*, const TextFormat::ParseInfoTree*> trees;
   index_trees(proto, &tree, trees);

@@ -30,6 +30,9 @@ armloop_test(inprocess_runner_test SOURCES supervisor/inprocess_runner_test.cc
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+armloop_test(learning_goal_test SOURCES supervisor/learning_goal_test.cc
+             DEPS armloop::supervisor_io LABELS regression)
+target_compile_definitions(learning_goal_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(scenario_loader_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(inprocess_runner_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

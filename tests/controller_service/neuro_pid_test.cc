@@ -369,6 +369,36 @@ TEST(NeuroPidGainTest, RelativeGainsStayWithinTheProjectionBounds) {
   EXPECT_EQ(np.guard_events(), 0u);
 }
 
+TEST(NeuroPidStopRuleTest, BandRuleKeepsTheGainsStillWhileThePredictedErrorIsLarge) {
+  // The normalized preset's rule (kBand): no adaptation while |q_d(k+1) - q̂(k+1)| > 0.01 rad,
+  // adaptation again once the joint is within the band. A 0.3 rad reference offset, closed on the
+  // synthetic joint: the flag is off (and the gains unchanged) for as long as the predicted error
+  // exceeds the band, and on again within it.
+  NeuroPidParams p = normalized();
+  ASSERT_EQ(p.stop_rule, StopRule::kBand);
+  NeuroPid np(p);
+  SyntheticJoint joint;
+  int outside = 0, inside_active = 0;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    JointInput in = joint.input(k);
+    in.q_d += 0.3;
+    in.q_d_next += 0.3;
+    const PidGains before = np.learned().gains;
+    const JointOutput out = np.step(in);
+    const double predicted_error = in.q_d_next - out.q_hat_next;
+    if (k > 0 && std::abs(predicted_error) > p.stop_model_band) {
+      ++outside;
+      ASSERT_FALSE(out.adaptation_active) << "k = " << k;
+      ASSERT_EQ(np.learned().gains, before) << "k = " << k;
+    } else if (out.adaptation_active) {
+      ++inside_active;
+    }
+    joint.apply(out.u);
+  }
+  EXPECT_GT(outside, 10);         // the offset is seen ...
+  EXPECT_GT(inside_active, 100);  // ... and adaptation resumes once inside the band
+}
+
 // ---------------------------------------------------------------------------------------------
 // Determinism and construction.
 

@@ -7,12 +7,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "controller_service/neuro_pid.h"
-#include "supervisor/controller_factory.h"
+#include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/metrics.h"
 #include "supervisor/scenario_loader.h"
-#include "supervisor/weights_io.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -48,9 +46,9 @@ constexpr Expected kExpected[] = {
     {"mismatch-fixed_pid",
      {0.024240855655443573, 0.018275937569599696},
      {0.0032375019632542301, 0.0030062208442026561}},
-    {"mismatch-normalized",
-     {0.019255587751623626, 0.016083302523038485},
-     {0.0057799973693855033, 0.0090602240412859247}},
+    {"mismatch-normalized",  // the band stop rule (docs/method.md): no gain chatter
+     {0.034747590283719335, 0.024679622891216987},
+     {0.03414030992852668, 0.019816258742877513}},
     {"mismatch",
      {0.024240855655443573, 0.018275937569599696},
      {0.0032375019632542301, 0.0030062208442026561}},
@@ -110,15 +108,7 @@ TEST_P(ShippedScenarioTest, MetricsMatchTheReviewedValues) {
   const auto path = std::filesystem::path(ARMLOOP_SOURCE_DIR) / "supervisor" / "scenarios" /
                     (std::string(e.scenario) + ".textproto");
   const RunConfig cfg = load_scenario(path.string());
-  ControllerSet controllers;
-  for (int i = 0; i < cfg.joint_count(); ++i) {
-    controllers.push_back(make_controller(cfg, i));
-    const auto& spec = cfg.controllers[static_cast<std::size_t>(i)];
-    if (!spec.load_weights.empty()) {
-      auto* pid = dynamic_cast<controller::NeuroPid*>(controllers.back().get());
-      pid->restore(load_weights(spec.load_weights, *pid));
-    }
-  }
+  ControllerSet controllers = build_controllers(cfg);
   RunRecord record;
   InProcessOptions options;
   options.true_sensitivity = false;  // analysis only: no effect on the loop

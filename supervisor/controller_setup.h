@@ -1,0 +1,26 @@
+// The controllers of a run, ready to step: built from their resolved specs, with the weight
+// checkpoints the scenario names loaded (load_weights), and their learned weights saved at the end
+// (save_weights). The one place that does this, for the in-process runner, the tests and the
+// distributed controller service alike.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "supervisor/inprocess_runner.h"
+#include "supervisor/run_config.h"
+
+namespace armloop::supervisor {
+
+// `joint` is 0-based. Throws ConfigError (bad parameters) or InputError (a checkpoint that cannot
+// be read or does not fit the controller), naming the file.
+std::unique_ptr<controller::JointController> build_controller(const RunConfig& cfg, int joint);
+ControllerSet build_controllers(const RunConfig& cfg);
+
+// Writes the checkpoint of joint `joint` (0-based) if its spec names one (relative paths are
+// under run_dir). Throws InputError naming the file. Returns the path written, or "" if none.
+std::string save_controller_weights(const RunConfig& cfg, int joint,
+                                    const controller::JointController& c,
+                                    const std::string& run_dir);
+
+}  // namespace armloop::supervisor
