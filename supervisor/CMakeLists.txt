@@ -19,4 +19,4 @@ armloop_executable(armloop
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
-install(PROGRAMS plot_run.py compare_runs.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
+install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)

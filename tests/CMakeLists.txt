@@ -61,6 +61,10 @@ set_tests_properties(plant_sim_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 add_test(NAME plot_scripts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/plot_scripts_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(plot_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
+add_test(NAME table_scripts
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/table_scripts_test.sh
+                 $<TARGET_FILE:armloop> ${PROJECT_SOURCE_DIR})
+set_tests_properties(table_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
 
 # find_package(armloop) from an installed tree, by a tiny consumer project.
 add_test(NAME install_consumer
