@@ -32,6 +32,7 @@ add_subdirectory(idl)
 add_subdirectory(plant_service)
 add_subdirectory(controller_service)
 add_subdirectory(supervisor)
+install(DIRECTORY config/dds DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
 
 if(ARMLOOP_BUILD_TESTS)
   enable_testing()

@@ -12,3 +12,14 @@ install(FILES joint_vector.h errors.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ar
 
 armloop_library(cli SOURCES cli.cc HEADERS cli.h PUBLIC_DEPS CLI11::CLI11 common
                 PRIVATE_DEPS spdlog::spdlog)
+
+# Fast DDS runtime conventions shared by the services: participant and profiles, topics and QoS,
+# status handshake. Thin: no control logic here.
+armloop_library(dds_runtime
+  SOURCES dds_participant.cc dds_topics.cc dds_status.cc stop_signal.cc
+  HEADERS dds_participant.h dds_topics.h dds_status.h stop_signal.h
+  PUBLIC_DEPS armloop::dds_types common
+  PRIVATE_DEPS spdlog::spdlog)
+target_compile_definitions(dds_runtime PRIVATE
+  ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")

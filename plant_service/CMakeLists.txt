@@ -13,3 +13,14 @@ armloop_library(plant_replay
 armloop_executable(armloop-plant-sim
   SOURCES plant_sim_main.cc
   DEPS plant_core plant_replay armloop::cli spdlog::spdlog)
+
+# The plant as a DDS participant (thin adapter over plant_core; docs/architecture.md).
+armloop_library(plant_node
+  SOURCES plant_node.cc loop_statistics.cc
+  HEADERS plant_node.h loop_statistics.h
+  PUBLIC_DEPS plant_core armloop::dds_types
+  PRIVATE_DEPS armloop::dds_runtime armloop::supervisor_dds spdlog::spdlog)
+
+armloop_executable(armloop-plant
+  SOURCES plant_main.cc
+  DEPS plant_node armloop::cli armloop::dds_runtime spdlog::spdlog)

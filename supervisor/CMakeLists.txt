@@ -3,7 +3,9 @@
 # Pure core: scenario resolution, reference, runner, metrics (no I/O, no DDS, no threads).
 armloop_library(supervisor_core
   SOURCES reference.cc run_config.cc controller_factory.cc inprocess_runner.cc metrics.cc
+          loop_parts.cc
   HEADERS reference.h run_config.h controller_factory.h inprocess_runner.h metrics.h run_record.h
+          loop_parts.h
   PUBLIC_DEPS armloop::controller_core armloop::plant_core armloop::proto_types)
 
 # Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
@@ -20,3 +22,9 @@ target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
+
+# The scenario channel shared by the DDS services (plant, controllers, supervisor).
+armloop_library(supervisor_dds
+  SOURCES scenario_channel.cc
+  HEADERS scenario_channel.h
+  PUBLIC_DEPS supervisor_io armloop::dds_runtime)

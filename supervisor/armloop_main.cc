@@ -117,7 +117,9 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   supervisor::run_inprocess(cfg, controllers, record, options);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const supervisor::RunTiming timing{wall, static_cast<double>(cfg.steps) / wall};
+  supervisor::RunTiming timing;
+  timing.wall_time_s = wall;
+  timing.steps_per_second = static_cast<double>(cfg.steps) / wall;
   const supervisor::RunMetrics metrics = supervisor::compute_metrics(cfg, record);
   try {
     supervisor::write_run(out_dir, cfg, mode, record, metrics, timing);

@@ -11,7 +11,8 @@ namespace armloop::supervisor {
 
 namespace fs = std::filesystem;
 
-std::unique_ptr<controller::JointController> build_controller(const RunConfig& cfg, int joint) {
+std::unique_ptr<controller::JointController> build_controller(const RunConfig& cfg, int joint,
+                                                              const std::string* weights_text) {
   auto c = make_controller(cfg, joint);
   const auto& spec = cfg.controllers.at(static_cast<std::size_t>(joint));
   if (!spec.load_weights.empty()) {
@@ -20,7 +21,8 @@ std::unique_ptr<controller::JointController> build_controller(const RunConfig& c
       throw ConfigError("joint " + std::to_string(joint + 1) +
                         ": load_weights is only meaningful for neuro_pid");
     }
-    pid->restore(load_weights(spec.load_weights, *pid));
+    pid->restore(weights_text ? parse_weights(*weights_text, spec.load_weights, *pid)
+                              : load_weights(spec.load_weights, *pid));
   }
   return c;
 }
@@ -29,6 +31,13 @@ ControllerSet build_controllers(const RunConfig& cfg) {
   ControllerSet set;
   for (int i = 0; i < cfg.joint_count(); ++i) set.push_back(build_controller(cfg, i));
   return set;
+}
+
+std::string weights_target(const RunConfig& cfg, int joint, const std::string& run_dir) {
+  const auto& spec = cfg.controllers.at(static_cast<std::size_t>(joint));
+  if (spec.save_weights.empty()) return "";
+  const fs::path p(spec.save_weights);
+  return (p.is_absolute() ? p : fs::path(run_dir) / p).string();
 }
 
 std::string save_controller_weights(const RunConfig& cfg, int joint,
@@ -41,11 +50,9 @@ std::string save_controller_weights(const RunConfig& cfg, int joint,
     throw InputError("joint " + std::to_string(joint + 1) +
                      ": save_weights is only meaningful for neuro_pid");
   }
-  const fs::path target = fs::path(spec.save_weights).is_absolute()
-                              ? fs::path(spec.save_weights)
-                              : fs::path(run_dir) / spec.save_weights;
-  save_weights(target.string(), *pid, joint + 1, cfg.name);
-  return target.string();
+  const std::string target = weights_target(cfg, joint, run_dir);
+  save_weights(target, *pid, joint + 1, cfg.name);
+  return target;
 }
 
 }  // namespace armloop::supervisor

@@ -14,8 +14,15 @@ namespace armloop::supervisor {
 
 // `joint` is 0-based. Throws ConfigError (bad parameters) or InputError (a checkpoint that cannot
 // be read or does not fit the controller), naming the file.
-std::unique_ptr<controller::JointController> build_controller(const RunConfig& cfg, int joint);
+// `weights_text`: when given, the checkpoint's text to use instead of reading spec.load_weights
+// (the distributed controller gets it from the supervisor, not from a file of its host).
+std::unique_ptr<controller::JointController> build_controller(
+    const RunConfig& cfg, int joint, const std::string* weights_text = nullptr);
 ControllerSet build_controllers(const RunConfig& cfg);
+
+// Where joint `joint`'s (0-based) checkpoint goes: its save_weights, relative to run_dir; "" if
+// the scenario asks for none.
+std::string weights_target(const RunConfig& cfg, int joint, const std::string& run_dir);
 
 // Writes the checkpoint of joint `joint` (0-based) if its spec names one (relative paths are
 // under run_dir). Throws InputError naming the file. Returns the path written, or "" if none.

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "supervisor/loop_parts.h"
+
 #include "plant_service/plant.h"
 #include "plant_service/sensor.h"
 
@@ -37,41 +39,15 @@ void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& 
     }
     const plant::PlantState& state = plant.state();
     sensor.measure(state.q, state.qdot, arm.q, arm.qdot);
-    cfg.reference.position(t, arm.q_d);
-    cfg.reference.velocity(t, arm.qdot_d);
-    cfg.reference.acceleration(t, arm.qddot_d);
-    cfg.reference.position(t + dt, q_d_next);
+    sample_reference(cfg, k, arm, q_d_next);
 
     record.steps.push_back({k, t, state.payload_kg});
     for (int i = 0; i < n; ++i) {
-      controller::JointInput in;
-      in.step = k;
-      in.q = arm.q[i];
-      in.qdot = arm.qdot[i];
-      in.q_d = arm.q_d[i];
-      in.q_d_next = q_d_next[i];
-      in.arm = &arm;
-      const controller::JointOutput out = controllers[static_cast<std::size_t>(i)]->step(in);
-      double u = out.u;
-      if (cfg.torque_limit) u = std::clamp(u, -*cfg.torque_limit, *cfg.torque_limit);
-      tau[i] = u;
-      JointRow row;
-      row.q = state.q[i];
-      row.qdot = state.qdot[i];
-      row.q_meas = arm.q[i];
-      row.qdot_meas = arm.qdot[i];
-      row.q_d = arm.q_d[i];
-      row.q_hat = out.q_hat_next;
-      row.u = u;
-      row.k1 = out.k1;
-      row.k2 = out.k2;
-      row.k3 = out.k3;
-      row.adapt = out.adaptation_active;
-      row.e_m = out.model_error;
-      row.e_u = out.command_error;
-      row.sens_model = out.model_sensitivity;
-      row.sens_true = controller::kNoValue;
-      record.joints.push_back(row);
+      const controller::JointOutput out =
+          controllers[static_cast<std::size_t>(i)]->step(joint_input(k, i, arm, q_d_next));
+      tau[i] = applied_torque(cfg, out.u);
+      record.joints.push_back(
+          joint_row(state.q[i], state.qdot[i], arm.q[i], arm.qdot[i], arm.q_d[i], tau[i], out));
     }
     if (options.true_sensitivity) {
       // ∂q_i(k+1)/∂u_i(k) of the true plant, central difference with ±1 N·m (q(k+1) is smooth in

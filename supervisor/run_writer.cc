@@ -256,6 +256,36 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   auto& tf = *timing_v.mutable_struct_value()->mutable_fields();
   tf["wall_time_s"] = number(timing.wall_time_s);
   tf["steps_per_second"] = number(timing.steps_per_second);
+  if (timing.loop) {
+    const LoopTiming& l = *timing.loop;
+    Value latency;
+    auto& lf = *latency.mutable_struct_value()->mutable_fields();
+    lf["p50"] = number(l.latency_p50_us);
+    lf["p99"] = number(l.latency_p99_us);
+    lf["max"] = number(l.latency_max_us);
+    tf["latency_us"] = latency;
+    Value period;
+    auto& pf = *period.mutable_struct_value()->mutable_fields();
+    pf["mean"] = number(l.period_mean_us);
+    pf["stddev"] = number(l.period_stddev_us);
+    pf["max"] = number(l.period_max_us);
+    tf["period_us"] = period;
+    tf["missed_deadlines"] = number(static_cast<double>(l.missed_deadlines));
+    tf["soft_timeouts"] = number(static_cast<double>(l.soft_timeouts));
+  }
+  if (!timing.processes.empty()) {
+    ListValue processes;
+    for (const ProcessInfo& p : timing.processes) {
+      Value v;
+      auto& pf = *v.mutable_struct_value()->mutable_fields();
+      pf["participant"] = text(p.participant);
+      pf["host"] = text(p.host);
+      pf["pid"] = number(p.pid);
+      pf["startup_s"] = number(p.startup_s);
+      *processes.add_values() = v;
+    }
+    *tf["processes"].mutable_list_value() = processes;
+  }
   f["timing"] = timing_v;
 
   std::string json;

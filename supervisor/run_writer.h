@@ -1,7 +1,10 @@
 // Writes a run directory: record.csv, record.pb, events.csv, summary.json (docs/interfaces.md).
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "supervisor/metrics.h"
 #include "supervisor/run_config.h"
@@ -9,9 +12,27 @@
 
 namespace armloop::supervisor {
 
+// A process of a distributed run, as its status reported it.
+struct ProcessInfo {
+  std::string participant;  // "plant", "controller-1", ...
+  std::string host;
+  std::uint32_t pid = 0;
+  double startup_s = 0;  // process start -> ready [s]
+};
+
+// The plant's loop statistics over a distributed run (from its LoopStatistics samples).
+struct LoopTiming {
+  double latency_p50_us = 0, latency_p99_us = 0, latency_max_us = 0;   // state out -> command in
+  double period_mean_us = 0, period_stddev_us = 0, period_max_us = 0;  // step start to start
+  std::uint64_t missed_deadlines = 0;                                  // freerun overruns
+  std::uint64_t soft_timeouts = 0;                                     // lockstep slow waits
+};
+
 struct RunTiming {
   double wall_time_s = 0;
   double steps_per_second = 0;
+  std::optional<LoopTiming> loop;      // distributed runs only
+  std::vector<ProcessInfo> processes;  // distributed runs only
 };
 
 // The CSV header for n joints (t; per joint q, qdot, qd, qhat, u, k1..k3, adapt, qmeas, qdotmeas,

@@ -54,19 +54,27 @@ void index_trees(const Message& msg, const TextFormat::ParseInfoTree* tree,
 
 }  // namespace
 
-RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> seed) {
+std::string read_scenario_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open the scenario file");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  return buffer.str();
+}
 
+RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> seed) {
+  return parse_scenario(read_scenario_text(path), path, seed);
+}
+
+RunConfig parse_scenario(const std::string& text, const std::string& path,
+                         std::optional<std::uint64_t> seed) {
   scenario::Scenario proto;
   TextFormat::ParseInfoTree tree;
   CollectFirstError errors;
   TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(buffer.str(), &proto)) {
+  if (!parser.ParseFromString(text, &proto)) {
     throw ConfigError(path + ":" + (errors.first().empty() ? "1: parse error" : errors.first()));
   }
 

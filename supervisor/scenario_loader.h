@@ -14,5 +14,11 @@ namespace armloop::supervisor {
 // seed: when set, replaces the file's seed (initial weights, measurement noise): what
 // `armloop run --seed` uses for seed studies without editing the scenario.
 RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
+// The same from the file's text (as the supervisor ships it over DDS); `path` is where it was read
+// from: it names the file in messages and anchors relative weight paths.
+RunConfig parse_scenario(const std::string& text, const std::string& path,
+                         std::optional<std::uint64_t> seed = std::nullopt);
+// The file's text; throws ConfigError naming it.
+std::string read_scenario_text(const std::string& path);
 
 }  // namespace armloop::supervisor

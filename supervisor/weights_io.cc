@@ -33,8 +33,8 @@ void get(const google::protobuf::RepeatedField<double>& in, Matrix& m, const std
 
 }  // namespace
 
-void save_weights(const std::string& path, const controller::NeuroPid& pid, int joint,
-                  const std::string& scenario) {
+std::string format_weights(const controller::NeuroPid& pid, int joint,
+                           const std::string& scenario) {
   record::WeightsCheckpoint ckpt;
   const auto& l = pid.learned();
   ckpt.set_variant(pid.params().variant);
@@ -51,19 +51,37 @@ void save_weights(const std::string& path, const controller::NeuroPid& pid, int 
   ckpt.set_scenario(scenario);
   std::string text;
   google::protobuf::TextFormat::PrintToString(ckpt, &text);
+  return text;
+}
+
+void write_weights_text(const std::string& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
   if (!out) throw InputError(path + ": cannot write the weight checkpoint");
 }
 
-controller::NeuroPid::Learned load_weights(const std::string& path,
-                                           const controller::NeuroPid& pid) {
+std::string read_weights_text(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the weight checkpoint");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  return buffer.str();
+}
+
+void save_weights(const std::string& path, const controller::NeuroPid& pid, int joint,
+                  const std::string& scenario) {
+  write_weights_text(path, format_weights(pid, joint, scenario));
+}
+
+controller::NeuroPid::Learned load_weights(const std::string& path,
+                                           const controller::NeuroPid& pid) {
+  return parse_weights(read_weights_text(path), path, pid);
+}
+
+controller::NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
+                                            const controller::NeuroPid& pid) {
   record::WeightsCheckpoint ckpt;
-  if (!google::protobuf::TextFormat::ParseFromString(buffer.str(), &ckpt)) {
+  if (!google::protobuf::TextFormat::ParseFromString(text, &ckpt)) {
     throw InputError(path + ": not a WeightsCheckpoint in text format");
   }
   if (ckpt.variant() != pid.params().variant) {

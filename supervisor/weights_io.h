@@ -7,6 +7,9 @@
 
 namespace armloop::supervisor {
 
+// The checkpoint in text format, and writing such a text to a file.
+std::string format_weights(const controller::NeuroPid& pid, int joint, const std::string& scenario);
+void write_weights_text(const std::string& path, const std::string& text);
 // Throws InputError naming the file on I/O failure.
 void save_weights(const std::string& path, const controller::NeuroPid& pid, int joint,
                   const std::string& scenario);
@@ -14,5 +17,10 @@ void save_weights(const std::string& path, const controller::NeuroPid& pid, int 
 // match `pid`.
 controller::NeuroPid::Learned load_weights(const std::string& path,
                                            const controller::NeuroPid& pid);
+// The same from a checkpoint's text (as a supervisor ships it over DDS); `path` names its origin.
+controller::NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
+                                            const controller::NeuroPid& pid);
+// The file's text; throws InputError naming it.
+std::string read_weights_text(const std::string& path);
 
 }  // namespace armloop::supervisor

@@ -1,0 +1,142 @@
+#include "common/dds_participant.h"
+
+#include <fastrtps/types/TypesBase.h>
+#include <spdlog/spdlog.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+
+#include "common/errors.h"
+
+namespace armloop::dds {
+
+namespace fs = std::filesystem;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+namespace {
+
+// The shipped profiles: in the source tree when run from a build, under share/ when installed.
+std::vector<fs::path> profile_dirs() {
+  return {fs::path(ARMLOOP_SOURCE_DIR) / "config" / "dds",
+          fs::path(ARMLOOP_INSTALL_DATADIR) / "armloop" / "dds"};
+}
+
+// Each XML file is loaded once per process (the factory keeps the profiles).
+void load_profiles_once(const std::string& file) {
+  static std::mutex mutex;
+  static std::vector<std::string> loaded;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& f : loaded) {
+    if (f == file) return;
+  }
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw ConfigError(file + ": not a valid Fast DDS XML profile file");
+  }
+  loaded.push_back(file);
+}
+
+}  // namespace
+
+std::string profile_file(const std::string& profile) {
+  if (profile.find('/') != std::string::npos || fs::path(profile).extension() == ".xml") {
+    if (!fs::exists(profile)) throw ConfigError("--profile " + profile + ": no such file");
+    return profile;
+  }
+  std::string known;
+  for (const auto& dir : profile_dirs()) {
+    if (fs::exists(dir / (profile + ".xml"))) return (dir / (profile + ".xml")).string();
+    if (known.empty() && fs::is_directory(dir)) {
+      for (const auto& entry : fs::directory_iterator(dir)) {
+        if (entry.path().extension() == ".xml") {
+          known += (known.empty() ? "" : ", ") + entry.path().stem().string();
+        }
+      }
+    }
+  }
+  throw ConfigError("--profile " + profile + ": unknown profile (shipped: " +
+                    (known.empty() ? std::string("none found") : known) +
+                    "; or give the path of an XML file)");
+}
+
+Participant::Participant(int domain_id, const std::string& profile, const std::string& name)
+    : domain_id_(domain_id) {
+  if (domain_id < 0 || domain_id > 232) {
+    throw ConfigError("--domain " + std::to_string(domain_id) + ": must be within 0..232");
+  }
+  load_profiles_once(profile_file(profile));
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile("armloop", qos) != ReturnCode_t::RETCODE_OK) {
+    throw ConfigError(profile_file(profile) + ": has no participant profile named 'armloop'");
+  }
+  qos.name(name);
+  participant_ = factory->create_participant(domain_id, qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("DDS: cannot create the participant '" + name + "' on domain " +
+                             std::to_string(domain_id));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw std::runtime_error("DDS: cannot create the publisher or subscriber of '" + name + "'");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  for (auto* w : writers_) publisher_->delete_datawriter(w);
+  for (auto* r : readers_) subscriber_->delete_datareader(r);
+  participant_->delete_publisher(publisher_);
+  participant_->delete_subscriber(subscriber_);
+  for (auto* f : filtered_) participant_->delete_contentfilteredtopic(f);
+  for (auto& [name, t] : topics_) participant_->delete_topic(t);
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic_of(const std::string& name, fdds::TopicDataType* type) {
+  const auto it = topics_.find(name);
+  fdds::TypeSupport support(type);  // owns `type` from here on
+  if (it != topics_.end()) return it->second;
+  if (participant_->find_type(support.get_type_name()).empty()) {
+    support.register_type(participant_);
+  }
+  fdds::Topic* t =
+      participant_->create_topic(name, support.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw std::runtime_error("DDS: cannot create the topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+fdds::ContentFilteredTopic* Participant::filtered(fdds::Topic* topic, const std::string& name,
+                                                  const std::string& expression,
+                                                  const std::vector<std::string>& parameters) {
+  fdds::ContentFilteredTopic* f =
+      participant_->create_contentfilteredtopic(name, topic, expression, parameters);
+  if (f == nullptr) {
+    throw std::runtime_error("DDS: cannot create the content filter '" + expression + "' on " +
+                             topic->get_name());
+  }
+  filtered_.push_back(f);
+  return f;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                      fdds::DataWriterListener* listener) {
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
+  if (w == nullptr) throw std::runtime_error("DDS: cannot create a writer on " + topic->get_name());
+  writers_.push_back(w);
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
+                                      fdds::DataReaderListener* listener) {
+  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
+  if (r == nullptr) throw std::runtime_error("DDS: cannot create a reader on " + topic->get_name());
+  readers_.push_back(r);
+  return r;
+}
+
+}  // namespace armloop::dds

@@ -1,0 +1,68 @@
+// A Fast DDS domain participant with armloop's conventions: transports from a shipped XML profile
+// (config/dds/<profile>.xml: default, udp, discovery-server), a domain id from --domain, topics
+// created once per name, and everything deleted in the right order on destruction (which is what
+// removes the shared-memory segments of a clean exit).
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace armloop::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+// The XML file of a profile name ("default", "udp", "discovery-server") or a path to an XML file.
+// Throws ConfigError naming the profiles there are.
+std::string profile_file(const std::string& profile);
+
+class Participant {
+ public:
+  // Throws ConfigError (unknown profile, bad XML) or std::runtime_error (DDS refused).
+  Participant(int domain_id, const std::string& profile, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic `name` of type T (registered on first use).
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    return topic_of(name, new PubSubType());
+  }
+  // A content-filtered view of `topic`, e.g. "joint = %0" with {"2"}.
+  fdds::ContentFilteredTopic* filtered(fdds::Topic* topic, const std::string& name,
+                                       const std::string& expression,
+                                       const std::vector<std::string>& parameters);
+
+  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                           fdds::DataWriterListener* listener = nullptr);
+  fdds::DataReader* reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
+                           fdds::DataReaderListener* listener = nullptr);
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  int domain_id() const { return domain_id_; }
+
+ private:
+  fdds::Topic* topic_of(const std::string& name, fdds::TopicDataType* type);
+
+  int domain_id_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::vector<fdds::ContentFilteredTopic*> filtered_;
+  std::vector<fdds::DataWriter*> writers_;
+  std::vector<fdds::DataReader*> readers_;
+};
+
+}  // namespace armloop::dds

@@ -1,0 +1,61 @@
+#include "common/dds_status.h"
+
+#include <unistd.h>
+
+#include "common/dds_topics.h"
+
+namespace armloop::dds {
+
+namespace {
+
+std::string hostname() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "?";
+  return buf;
+}
+
+}  // namespace
+
+StatusPublisher::StatusPublisher(Participant& participant, const std::string& name)
+    : writer_(participant.writer(participant.topic<msg::ParticipantStatusPubSubType>(kStatusTopic),
+                                 status_writer_qos())),
+      name_(name),
+      host_(hostname()),
+      started_(std::chrono::steady_clock::now()) {
+  publish(msg::PARTICIPANT_STARTING, 0);
+}
+
+void StatusPublisher::publish(msg::ParticipantState state, std::uint64_t run_id, std::uint32_t step,
+                              const std::string& message) {
+  if (state == msg::PARTICIPANT_READY && startup_s_ == 0.0) {
+    startup_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  }
+  msg::ParticipantStatus s;
+  s.participant(name_.substr(0, 32));
+  s.run_id(run_id);
+  s.state(state);
+  s.host(host_.substr(0, 64));
+  s.pid(static_cast<std::uint32_t>(getpid()));
+  s.startup_s(startup_s_);
+  s.step(step);
+  s.message(message.substr(0, 256));
+  writer_->write(&s);
+}
+
+std::string state_name(msg::ParticipantState state) {
+  switch (state) {
+    case msg::PARTICIPANT_STARTING:
+      return "starting";
+    case msg::PARTICIPANT_READY:
+      return "ready";
+    case msg::PARTICIPANT_RUNNING:
+      return "running";
+    case msg::PARTICIPANT_DONE:
+      return "done";
+    case msg::PARTICIPANT_FAILED:
+      return "failed";
+  }
+  return "?";
+}
+
+}  // namespace armloop::dds

@@ -1,0 +1,57 @@
+// Each process's ParticipantStatus on armloop/status: what the supervisor and the launcher use for
+// the ready handshake, for the end of a run and to name a process that failed or vanished.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <thread>
+
+#include "common/dds_participant.h"
+#include "idl/armloopPubSubTypes.h"
+
+namespace armloop::dds {
+
+class StatusPublisher {
+ public:
+  // `name`: "plant", "controller-2", "supervisor". Publishes STARTING at once.
+  StatusPublisher(Participant& participant, const std::string& name);
+  void publish(msg::ParticipantState state, std::uint64_t run_id, std::uint32_t step = 0,
+               const std::string& message = "");
+  const std::string& name() const { return name_; }
+
+ private:
+  fdds::DataWriter* writer_;
+  std::string name_;
+  std::string host_;
+  std::chrono::steady_clock::time_point started_;
+  double startup_s_ = 0.0;
+};
+
+// Takes the next sample with valid data; false when none is left. Samples without data (an
+// instance disposed or without writers) are skipped here; readers that care use take_any.
+template <class T>
+bool take_valid(fdds::DataReader* reader, T& sample) {
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) return true;
+  }
+  return false;
+}
+
+// Waits until `done()` holds, polling every millisecond (start-up and shutdown only, never on the
+// per-step path). False on timeout or when `stop()` turns true first.
+template <class Done, class Stop>
+bool wait_until(Done done, Stop stop, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (stop() || std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return true;
+}
+
+std::string state_name(msg::ParticipantState state);
+
+}  // namespace armloop::dds

@@ -1,0 +1,98 @@
+#include "common/dds_topics.h"
+
+namespace armloop::dds {
+
+namespace {
+
+eprosima::fastrtps::Duration_t duration(std::chrono::microseconds d) {
+  const auto s = std::chrono::duration_cast<std::chrono::seconds>(d);
+  return {
+      static_cast<int32_t>(s.count()),
+      static_cast<uint32_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(d - s).count())};
+}
+
+template <class Qos>
+void reliable(Qos& qos) {
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+}
+
+}  // namespace
+
+fdds::DataWriterQos durable_writer_qos() {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  reliable(qos);
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+fdds::DataReaderQos durable_reader_qos() {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  reliable(qos);
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+fdds::DataWriterQos event_writer_qos() {
+  fdds::DataWriterQos qos = durable_writer_qos();
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
+
+fdds::DataReaderQos event_reader_qos() {
+  fdds::DataReaderQos qos = durable_reader_qos();
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
+
+fdds::DataWriterQos loop_writer_qos() {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  reliable(qos);
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 64;  // per instance: enough to repair a burst at 500 Hz
+  // Samples are preallocated at their (bounded) size: no allocation when writing.
+  qos.endpoint().history_memory_policy =
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+fdds::DataReaderQos loop_reader_qos(bool keep_all) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  reliable(qos);
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  if (keep_all) {
+    qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  } else {
+    qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = 1;
+  }
+  return qos;
+}
+
+fdds::DataWriterQos status_writer_qos() {
+  fdds::DataWriterQos qos = durable_writer_qos();
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = duration(kStatusLease);
+  qos.liveliness().announcement_period = duration(kStatusLease / 4);
+  return qos;
+}
+
+fdds::DataReaderQos status_reader_qos() {
+  fdds::DataReaderQos qos = durable_reader_qos();
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = duration(kStatusLease);
+  return qos;
+}
+
+void set_deadline(fdds::DataWriterQos& qos, std::chrono::microseconds period) {
+  qos.deadline().period = duration(period);
+}
+void set_deadline(fdds::DataReaderQos& qos, std::chrono::microseconds period) {
+  qos.deadline().period = duration(period);
+}
+
+}  // namespace armloop::dds

@@ -1,0 +1,45 @@
+// armloop's topics and their QoS: the one place the topic table of docs/interfaces.md is made
+// true. Every writer and reader of a topic takes its QoS from here.
+#pragma once
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <chrono>
+
+namespace armloop::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+inline constexpr const char* kScenarioTopic = "armloop/scenario";        // RunScenario
+inline constexpr const char* kStatusTopic = "armloop/status";            // ParticipantStatus
+inline constexpr const char* kEventTopic = "armloop/events";             // ScenarioEvent
+inline constexpr const char* kPlantStateTopic = "armloop/plant_state";   // PlantState
+inline constexpr const char* kJointStateTopic = "armloop/joint_state";   // JointState
+inline constexpr const char* kCommandTopic = "armloop/joint_command";    // JointCommand
+inline constexpr const char* kDiagnosticsTopic = "armloop/diagnostics";  // ControllerDiagnostics
+inline constexpr const char* kCheckpointTopic = "armloop/checkpoint";    // JointCheckpoint
+inline constexpr const char* kLoopStatisticsTopic = "armloop/loop_statistics";  // LoopStatistics
+
+// Liveliness lease of every status writer: a process gone for longer is reported by name.
+inline constexpr std::chrono::milliseconds kStatusLease{1000};
+
+// Durable, one sample per instance (scenario, status, checkpoint): late joiners get the latest.
+fdds::DataWriterQos durable_writer_qos();
+fdds::DataReaderQos durable_reader_qos();
+// Durable and every sample kept (events: a plant that starts late still sees all of them).
+fdds::DataWriterQos event_writer_qos();
+fdds::DataReaderQos event_reader_qos();
+// The loop topics (state, commands, diagnostics). Reliable; writers keep a window of samples for
+// repair. `keep_all`: the supervisor's recorder (nothing may be dropped); otherwise the newest
+// sample per instance (what a controller or the plant acts on).
+fdds::DataWriterQos loop_writer_qos();
+fdds::DataReaderQos loop_reader_qos(bool keep_all);
+// Status writers with the liveliness lease above.
+fdds::DataWriterQos status_writer_qos();
+fdds::DataReaderQos status_reader_qos();
+// Adds a deadline (freerun command stream: a controller silent for longer is late).
+void set_deadline(fdds::DataWriterQos& qos, std::chrono::microseconds period);
+void set_deadline(fdds::DataReaderQos& qos, std::chrono::microseconds period);
+
+}  // namespace armloop::dds

@@ -1,0 +1,363 @@
+#include "plant_service/plant_node.h"
+
+#include <fastdds/rtps/common/Time_t.h>
+#include <spdlog/spdlog.h>
+
+#include <time.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "common/dds_topics.h"
+#include "common/errors.h"
+#include "common/stop_signal.h"
+#include "plant_service/loop_statistics.h"
+#include "plant_service/plant.h"
+#include "plant_service/sensor.h"
+#include "supervisor/loop_parts.h"
+#include "supervisor/scenario_channel.h"
+
+namespace armloop::plant {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using eprosima::fastrtps::types::ReturnCode_t;
+namespace fdds = eprosima::fastdds::dds;
+
+std::int64_t wall_now_ns() {
+  eprosima::fastrtps::rtps::Time_t t;
+  eprosima::fastrtps::rtps::Time_t::now(t);
+  return t.to_ns();
+}
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
+  return {static_cast<int32_t>(d.count() / 1000000000),
+          static_cast<uint32_t>(d.count() % 1000000000)};
+}
+
+std::int32_t publication_matches(fdds::DataWriter* w) {
+  fdds::PublicationMatchedStatus s;
+  w->get_publication_matched_status(s);
+  return s.current_count;
+}
+std::int32_t subscription_matches(fdds::DataReader* r) {
+  fdds::SubscriptionMatchedStatus s;
+  r->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
+// One run of the plant, from the received scenario to the last step.
+class PlantRun {
+ public:
+  PlantRun(dds::Participant& p, dds::StatusPublisher& status,
+           const supervisor::ReceivedScenario& rs, const PlantNodeOptions& options)
+      : p_(p),
+        status_(status),
+        cfg_(rs.cfg),
+        run_id_(rs.sample.run_id()),
+        freerun_(rs.sample.mode() == "freerun"),
+        options_(options),
+        n_(cfg_.joint_count()),
+        plant_(cfg_.arm, cfg_.q0, cfg_.qdot0, cfg_.initial_payload_kg),
+        sensor_({cfg_.measurement.q_noise_rad, cfg_.measurement.qdot_noise_rad_s,
+                 cfg_.measurement.q_quantum_rad, cfg_.seed}),
+        stats_(cfg_.steps, n_) {
+    state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
+                              dds::loop_writer_qos());
+    joint_writer_ = p_.writer(p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic),
+                              dds::loop_writer_qos());
+    fdds::DataReaderQos command_qos = dds::loop_reader_qos(false);
+    if (freerun_) dds::set_deadline(command_qos, 3 * period());
+    command_reader_ =
+        p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), command_qos);
+    event_reader_ = p_.reader(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
+                              dds::event_reader_qos());
+    stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
+                              dds::loop_writer_qos());
+    centralized_ = static_cast<int>(std::count_if(
+        cfg_.controllers.begin(), cfg_.controllers.end(),
+        [](const auto& c) { return c.kind == supervisor::ControllerSpec::Kind::kComputedTorque; }));
+  }
+
+  int run() {
+    // Ready: every controller's command writer and state reader, and the supervisor, matched.
+    const bool matched = dds::wait_until(
+        [&] {
+          return subscription_matches(command_reader_) >= n_ &&
+                 publication_matches(joint_writer_) >= n_ + 1 &&
+                 publication_matches(state_writer_) >= 1 + centralized_;
+        },
+        [] { return stop_requested(); }, options_.ready_timeout);
+    if (!matched) {
+      return fail(stop_requested() ? "stopped before the run started"
+                                   : "not every controller matched within " +
+                                         std::to_string(options_.ready_timeout.count() / 1000) +
+                                         " s: command writers " +
+                                         std::to_string(subscription_matches(command_reader_)) +
+                                         "/" + std::to_string(n_) + ", joint-state readers " +
+                                         std::to_string(publication_matches(joint_writer_)) + "/" +
+                                         std::to_string(n_ + 1));
+    }
+    status_.publish(msg::PARTICIPANT_READY, run_id_);
+    spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
+                 freerun_ ? "freerun" : "lockstep");
+    if (!dds::wait_until([&] { return drain_events(); }, [] { return stop_requested(); },
+                         options_.ready_timeout)) {
+      return fail(stop_requested() ? "stopped before the run started"
+                                   : "no run start from the supervisor");
+    }
+    status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
+    const int rc = freerun_ ? loop_freerun() : loop_lockstep();
+    if (rc != 0) return rc;
+    publish_state(cfg_.steps);  // state N carries the torque of the last step
+    publish_statistics(true);
+    const auto ack = to_duration(std::chrono::seconds(2));
+    state_writer_->wait_for_acknowledgments(ack);
+    stats_writer_->wait_for_acknowledgments(ack);
+    status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
+    spdlog::info("plant: done, {} steps", cfg_.steps);
+    return 0;
+  }
+
+ private:
+  std::chrono::microseconds period() const {
+    return std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6)));
+  }
+
+  int fail(const std::string& message) {
+    spdlog::error("plant: {}", message);
+    status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(k_), message);
+    return 1;
+  }
+
+  // Takes new events; returns true once the run-start event has been seen.
+  bool drain_events() {
+    msg::ScenarioEvent e;
+    while (dds::take_valid(event_reader_, e)) {
+      if (e.run_id() != run_id_) continue;
+      if (e.kind() == msg::EVENT_RUN_START) started_ = true;
+      if (e.kind() == msg::EVENT_PAYLOAD_MASS) pending_.push_back(e);
+    }
+    return started_;
+  }
+
+  // Applies the payload events due at step k (late ones at once, with a warning).
+  void apply_events(std::uint64_t k) {
+    if (pending_.empty()) return;
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      if (it->effective_step() <= k) {
+        if (it->effective_step() < k) {
+          spdlog::warn("plant: event {} for step {} arrived late, applied at step {}",
+                       it->event_id(), it->effective_step(), k);
+        }
+        if (!plant_.set_payload(it->value())) {
+          spdlog::warn("plant: event {}: payload {} kg rejected", it->event_id(), it->value());
+        }
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+
+  void publish_state(std::uint64_t k) {
+    const PlantState& s = plant_.state();
+    state_.run_id(run_id_);
+    state_.step(static_cast<std::uint32_t>(k));
+    state_.time(static_cast<double>(k) * cfg_.dt());
+    state_.joint_count(static_cast<std::uint16_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      state_.q()[static_cast<std::size_t>(i)] = q_meas_[i];
+      state_.qdot()[static_cast<std::size_t>(i)] = qdot_meas_[i];
+      state_.q_true()[static_cast<std::size_t>(i)] = s.q[i];
+      state_.qdot_true()[static_cast<std::size_t>(i)] = s.qdot[i];
+      state_.torque_prev()[static_cast<std::size_t>(i)] = k == 0 ? 0.0 : tau_[i];
+    }
+    state_.payload_mass(s.payload_kg);
+    state_writer_->write(&state_);
+  }
+
+  // Measures and publishes state k (PlantState, then each joint's JointState).
+  void publish_step(std::uint64_t k) {
+    const PlantState& s = plant_.state();
+    sensor_.measure(s.q, s.qdot, q_meas_, qdot_meas_);
+    publish_state(k);
+    published_ns_ = wall_now_ns();
+    for (int i = 0; i < n_; ++i) {
+      joint_.joint(static_cast<std::uint16_t>(i + 1));
+      joint_.run_id(run_id_);
+      joint_.step(static_cast<std::uint32_t>(k));
+      joint_.q(q_meas_[i]);
+      joint_.qdot(qdot_meas_[i]);
+      joint_writer_->write(&joint_);
+    }
+  }
+
+  // Takes every command received; accepts those of this run for step `k` (lockstep) or for any
+  // step <= k, newest wins (freerun). Returns the bit mask of joints with a command for step k.
+  void take_commands(std::uint64_t k, std::uint32_t& have_mask, bool newest_up_to_k) {
+    fdds::SampleInfo info;
+    while (command_reader_->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const int j = command_.joint() - 1;
+      if (command_.run_id() != run_id_ || j < 0 || j >= n_ || !std::isfinite(command_.torque())) {
+        ++rejected_;
+        continue;
+      }
+      const std::uint64_t step = command_.step();
+      if (step == k) {
+        stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
+                           1e-3);
+      }
+      if (newest_up_to_k ? step > k || (command_step_[j] != kNone && step < command_step_[j])
+                         : step != k) {
+        continue;  // lockstep: a stale or future step; freerun: older than what we hold
+      }
+      command_step_[j] = step;
+      tau_[j] = supervisor::applied_torque(cfg_, command_.torque());
+      if (step == k) have_mask |= 1u << j;
+    }
+  }
+
+  int loop_lockstep() {
+    const std::uint32_t all = n_ >= 32 ? ~0u : (1u << n_) - 1u;
+    tau_ = JointVector::Zero(n_);
+    for (k_ = 0; k_ < cfg_.steps; ++k_) {
+      const auto start = Clock::now();
+      drain_events();
+      apply_events(k_);
+      publish_step(k_);
+      std::uint32_t have = 0;
+      auto waited = Clock::duration::zero();
+      bool warned = false;
+      while (have != all) {
+        take_commands(k_, have, false);
+        if (have == all) break;
+        if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
+        waited = Clock::now() - start;
+        if (waited > options_.hard_timeout) {
+          std::string missing;
+          for (int i = 0; i < n_; ++i) {
+            if (!(have & (1u << i)))
+              missing += (missing.empty() ? "" : ", ") + std::to_string(i + 1);
+          }
+          return fail("no command from joint " + missing + " for step " + std::to_string(k_) +
+                      " within the hard timeout of " +
+                      std::to_string(options_.hard_timeout.count()) + " ms");
+        }
+        if (!warned && waited > options_.soft_timeout) {
+          warned = true;
+          stats_.add_soft_timeout();
+          spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
+                       options_.soft_timeout.count());
+        }
+        command_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(1)));
+      }
+      plant_.step(tau_);
+      stats_.add_step(Clock::now());
+      if (stats_.window_due()) publish_statistics(false);
+    }
+    return 0;
+  }
+
+  int loop_freerun() {
+    tau_ = JointVector::Zero(n_);
+    command_step_.assign(static_cast<std::size_t>(n_), kNone);
+    const auto p = std::chrono::duration_cast<std::chrono::nanoseconds>(period());
+    timespec next;
+    clock_gettime(CLOCK_MONOTONIC, &next);
+    for (k_ = 0; k_ < cfg_.steps; ++k_) {
+      if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
+      drain_events();
+      apply_events(k_);
+      publish_step(k_);
+      // Sleep to the end of the period (absolute: no drift), then apply the newest commands.
+      next.tv_nsec += static_cast<long>(p.count());
+      while (next.tv_nsec >= 1000000000L) {
+        next.tv_nsec -= 1000000000L;
+        ++next.tv_sec;
+      }
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+      timespec now;
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      const std::int64_t late_ns =
+          (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
+      if (late_ns > p.count() / 2) stats_.add_missed_deadline();
+      std::uint32_t have = 0;
+      take_commands(k_, have, true);
+      for (int i = 0; i < n_; ++i) {
+        if (command_step_[static_cast<std::size_t>(i)] != kNone) {
+          stats_.add_command_age(k_ - command_step_[static_cast<std::size_t>(i)]);
+        }
+      }
+      plant_.step(tau_);
+      stats_.add_step(Clock::now());
+      if (stats_.window_due()) publish_statistics(false);
+    }
+    return 0;
+  }
+
+  void publish_statistics(bool whole_run) {
+    msg::LoopStatistics s = stats_.sample(whole_run);
+    s.participant(whole_run ? "plant-run" : "plant");
+    s.run_id(run_id_);
+    stats_writer_->write(&s);
+  }
+
+  static constexpr std::uint64_t kNone = ~std::uint64_t{0};
+
+  dds::Participant& p_;
+  dds::StatusPublisher& status_;
+  const supervisor::RunConfig& cfg_;
+  std::uint64_t run_id_;
+  bool freerun_;
+  PlantNodeOptions options_;
+  int n_;
+  Plant plant_;
+  Sensor sensor_;
+  LoopStatisticsAccumulator stats_;
+  fdds::DataWriter* state_writer_ = nullptr;
+  fdds::DataWriter* joint_writer_ = nullptr;
+  fdds::DataWriter* stats_writer_ = nullptr;
+  fdds::DataReader* command_reader_ = nullptr;
+  fdds::DataReader* event_reader_ = nullptr;
+  int centralized_ = 0;
+  bool started_ = false;
+  std::vector<msg::ScenarioEvent> pending_;
+  std::uint64_t k_ = 0;
+  JointVector q_meas_, qdot_meas_, tau_;
+  std::vector<std::uint64_t> command_step_ = std::vector<std::uint64_t>(kMaxJoints, kNone);
+  std::int64_t published_ns_ = 0;
+  std::uint64_t rejected_ = 0;
+  msg::PlantState state_;
+  msg::JointState joint_;
+  msg::JointCommand command_;
+};
+
+}  // namespace
+
+int run_plant_node(const PlantNodeOptions& options) {
+  dds::Participant participant(options.domain, options.profile, "armloop-plant");
+  dds::StatusPublisher status(participant, "plant");
+  supervisor::ReceivedScenario received;
+  try {
+    received = supervisor::wait_for_scenario(participant, options.scenario_timeout);
+  } catch (const ConfigError& e) {
+    spdlog::error("plant: {}", e.what());
+    status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
+    return 2;
+  } catch (const std::runtime_error& e) {
+    spdlog::error("plant: {}", e.what());
+    status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
+    return 1;
+  }
+  spdlog::info("plant: scenario '{}' (run {:016x})", received.cfg.name, received.sample.run_id());
+  PlantRun run(participant, status, received, options);
+  return run.run();
+}
+
+}  // namespace armloop::plant
