@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/errors.h"
+#include "idl/armloopTypeObject.h"
 
 namespace armloop::dds {
 
@@ -67,6 +68,7 @@ Participant::Participant(int domain_id, const std::string& profile, const std::s
     throw ConfigError("--domain " + std::to_string(domain_id) + ": must be within 0..232");
   }
   load_profiles_once(profile_file(profile));
+  registerarmloopTypes();  // TypeObjects for the content filters (idempotent)
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("armloop", qos) != ReturnCode_t::RETCODE_OK) {

@@ -5,3 +5,14 @@ armloop_library(controller_core
   HEADERS joint_controller.h pid_gains.h pid_law.h sliding_mode.h two_layer_network.h
           network_inputs.h neuro_pid_params.h neuro_pid.h fixed_pid.h computed_torque.h
   PUBLIC_DEPS armloop::common armloop::plant_core)
+
+# One joint's controller as a DDS participant (thin adapter over controller_core).
+armloop_library(controller_node
+  SOURCES controller_node.cc
+  HEADERS controller_node.h
+  PUBLIC_DEPS controller_core
+  PRIVATE_DEPS armloop::dds_runtime armloop::supervisor_dds spdlog::spdlog)
+
+armloop_executable(armloop-controller
+  SOURCES controller_main.cc
+  DEPS controller_node armloop::cli armloop::dds_runtime spdlog::spdlog)

@@ -7,12 +7,14 @@ set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(idl_sources "")
 set(idl_headers "")
 foreach(idl ${ARMLOOP_IDL_FILES})
-  set(outs ${gen_dir}/idl/${idl}.cxx ${gen_dir}/idl/${idl}PubSubTypes.cxx)
-  set(hdrs ${gen_dir}/idl/${idl}.h ${gen_dir}/idl/${idl}PubSubTypes.h)
+  set(outs ${gen_dir}/idl/${idl}.cxx ${gen_dir}/idl/${idl}PubSubTypes.cxx
+           ${gen_dir}/idl/${idl}TypeObject.cxx)
+  set(hdrs ${gen_dir}/idl/${idl}.h ${gen_dir}/idl/${idl}PubSubTypes.h
+           ${gen_dir}/idl/${idl}TypeObject.h)
   add_custom_command(
     OUTPUT ${outs} ${hdrs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}/idl
-    COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${gen_dir}/idl ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
+    COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -typeobject -d ${gen_dir}/idl ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
     COMMENT "fastddsgen ${idl}.idl"
     VERBATIM)
@@ -20,6 +22,7 @@ foreach(idl ${ARMLOOP_IDL_FILES})
   list(APPEND idl_headers ${hdrs})
 endforeach()
 
+# -typeobject: the TypeObjects are what Fast DDS's SQL content filter needs (joint = %0).
 # Generated code is not ours: no -Werror on it, and its headers are SYSTEM for consumers.
 add_library(dds_types ${idl_sources})
 add_library(armloop::dds_types ALIAS dds_types)

@@ -88,7 +88,7 @@ class PlantRun {
     const bool matched = dds::wait_until(
         [&] {
           return subscription_matches(command_reader_) >= n_ &&
-                 publication_matches(joint_writer_) >= n_ + 1 &&
+                 publication_matches(joint_writer_) >= n_ &&
                  publication_matches(state_writer_) >= 1 + centralized_;
         },
         [] { return stop_requested(); }, options_.ready_timeout);
@@ -100,7 +100,9 @@ class PlantRun {
                                          std::to_string(subscription_matches(command_reader_)) +
                                          "/" + std::to_string(n_) + ", joint-state readers " +
                                          std::to_string(publication_matches(joint_writer_)) + "/" +
-                                         std::to_string(n_ + 1));
+                                         std::to_string(n_) + ", plant-state readers " +
+                                         std::to_string(publication_matches(state_writer_)) + "/" +
+                                         std::to_string(1 + centralized_));
     }
     status_.publish(msg::PARTICIPANT_READY, run_id_);
     spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,

@@ -10,10 +10,13 @@ armloop_library(supervisor_core
 
 # Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
 armloop_library(supervisor_io
-  SOURCES scenario_loader.cc run_writer.cc weights_io.cc controller_setup.cc
-  HEADERS scenario_loader.h run_writer.h weights_io.h controller_setup.h
+  SOURCES scenario_loader.cc run_writer.cc weights_io.cc controller_setup.cc run_report.cc
+  HEADERS scenario_loader.h run_writer.h weights_io.h controller_setup.h run_report.h
   PUBLIC_DEPS supervisor_core
-  PRIVATE_DEPS OpenSSL::Crypto)
+  PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog)
+target_compile_definitions(supervisor_io PRIVATE
+  ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 
 armloop_executable(armloop
   SOURCES armloop_main.cc
@@ -25,6 +28,11 @@ install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_tabl
 
 # The scenario channel shared by the DDS services (plant, controllers, supervisor).
 armloop_library(supervisor_dds
-  SOURCES scenario_channel.cc
-  HEADERS scenario_channel.h
-  PUBLIC_DEPS supervisor_io armloop::dds_runtime)
+  SOURCES scenario_channel.cc supervisor_node.cc
+  HEADERS scenario_channel.h supervisor_node.h
+  PUBLIC_DEPS supervisor_io armloop::dds_runtime
+  PRIVATE_DEPS spdlog::spdlog)
+
+armloop_executable(armloop-supervisor
+  SOURCES supervisor_main.cc
+  DEPS supervisor_dds armloop::cli spdlog::spdlog)

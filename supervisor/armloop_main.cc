@@ -22,6 +22,7 @@
 #include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/metrics.h"
+#include "supervisor/run_report.h"
 #include "supervisor/run_writer.h"
 #include "supervisor/scenario_loader.h"
 
@@ -29,56 +30,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace armloop;
-
-// The figure scripts sit beside this source file in the tree, or under share/armloop installed.
-std::string script_path(const std::string& name) {
-  for (const fs::path& dir : {fs::path(ARMLOOP_SOURCE_DIR) / "supervisor",
-                              fs::path(ARMLOOP_INSTALL_DATADIR) / "armloop"}) {
-    if (fs::exists(dir / name)) return (dir / name).string();
-  }
-  return "";
-}
-
-std::string python() {
-  const char* env = std::getenv("ARMLOOP_PYTHON");
-  return env ? env : "/usr/bin/python3";  // Debian's, which has python3-matplotlib
-}
-
-void draw_figures(const std::string& dir) {
-  const std::string script = script_path("plot_run.py");
-  if (script.empty()) {
-    spdlog::warn("plot_run.py not found: figures skipped");
-    return;
-  }
-  const std::string cmd = python() + " '" + script + "' '" + dir + "' > /dev/null";
-  if (std::system(cmd.c_str()) != 0) spdlog::warn("figures could not be drawn ({})", cmd);
-}
-
-void print_summary(const supervisor::RunConfig& cfg, const supervisor::RunMetrics& m,
-                   const supervisor::RunTiming& t, const std::string& dir) {
-  std::printf("scenario %s  controller %s  %llu steps  %.2f s wall  (%.0f steps/s)\n",
-              cfg.name.c_str(), cfg.controller_label().c_str(),
-              static_cast<unsigned long long>(cfg.steps), t.wall_time_s, t.steps_per_second);
-  std::printf("%5s %11s %11s %11s %11s %11s %8s %10s %11s %11s\n", "joint", "rms [rad]",
-              "max [rad]", "max>tr", "max|u|", "TV(u)", "adapt", "gain drift", "model rms",
-              "persist rms");
-  for (const auto& j : m.joints) {
-    std::printf("%5d %11.3e %11.3e %11.3e %11.1f %11.3e %8.3f %10.3e %11s %11.3e\n", j.joint,
-                j.rms_error, j.max_abs_error, j.max_abs_error_after_transient, j.max_abs_torque,
-                j.torque_total_variation, j.adaptation_active_fraction, j.gain_max_rel_change,
-                j.model_rms_error ? (std::ostringstream() << std::scientific << std::setprecision(3)
-                                                          << *j.model_rms_error)
-                                        .str()
-                                        .c_str()
-                                  : "-",
-                j.persistence_rms_error);
-  }
-  for (const auto& e : m.events) {
-    std::printf("event %-8s %6.3f at t = %.3f s: settle %s\n", e.kind.c_str(), e.value, e.t,
-                e.settle_time_s ? (std::to_string(*e.settle_time_s) + " s").c_str() : "never");
-  }
-  std::printf("run directory: %s\n", dir.c_str());
-}
 
 int run_command(const std::string& scenario_path, const std::string& mode, std::string out_dir,
                 bool figures, std::optional<std::uint64_t> seed) {
@@ -132,8 +83,8 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
     std::cerr << "armloop run: " << e.what() << "\n";
     return cli::kExitFailure;
   }
-  if (figures) draw_figures(out_dir);
-  print_summary(cfg, metrics, timing, out_dir);
+  if (figures) supervisor::draw_figures(out_dir);
+  supervisor::print_summary(cfg, metrics, timing, out_dir);
   return cli::kExitOk;
 }
 
@@ -219,8 +170,8 @@ int compare_command(const std::vector<std::string>& runs, const std::string& plo
     std::printf("%s\n", row.c_str());
   }
   if (!plot.empty()) {
-    const std::string script = script_path("compare_runs.py");
-    std::string cmd = python() + " '" + script + "' '" + plot + "'";
+    const std::string script = supervisor::script_path("compare_runs.py");
+    std::string cmd = supervisor::python() + " '" + script + "' '" + plot + "'";
     for (const auto& r : runs) cmd += " '" + r + "'";
     if (script.empty() || std::system((cmd + " > /dev/null").c_str()) != 0) {
       spdlog::warn("overlay plot could not be drawn");

@@ -1,0 +1,272 @@
+#include "controller_service/controller_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdint>
+#include <memory>
+
+#include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "common/dds_topics.h"
+#include "common/errors.h"
+#include "common/stop_signal.h"
+#include "controller_service/neuro_pid.h"
+#include "supervisor/controller_setup.h"
+#include "supervisor/loop_parts.h"
+#include "supervisor/scenario_channel.h"
+#include "supervisor/weights_io.h"
+
+namespace armloop::controller {
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
+  return {static_cast<int32_t>(d.count() / 1000000000),
+          static_cast<uint32_t>(d.count() % 1000000000)};
+}
+
+std::int32_t publication_matches(fdds::DataWriter* w) {
+  fdds::PublicationMatchedStatus s;
+  w->get_publication_matched_status(s);
+  return s.current_count;
+}
+std::int32_t subscription_matches(fdds::DataReader* r) {
+  fdds::SubscriptionMatchedStatus s;
+  r->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
+class ControllerRun {
+ public:
+  ControllerRun(dds::Participant& p, dds::StatusPublisher& status,
+                const supervisor::ReceivedScenario& rs, const ControllerNodeOptions& options)
+      : p_(p),
+        status_(status),
+        cfg_(rs.cfg),
+        run_id_(rs.sample.run_id()),
+        options_(options),
+        i_(options.joint - 1) {
+    const auto& texts = rs.sample.weights_text();
+    const std::string* weights =
+        static_cast<std::size_t>(i_) < texts.size() && !texts[static_cast<std::size_t>(i_)].empty()
+            ? &texts[static_cast<std::size_t>(i_)]
+            : nullptr;
+    controller_ = supervisor::build_controller(cfg_, i_, weights);
+    centralized_ = cfg_.controllers[static_cast<std::size_t>(i_)].kind ==
+                   supervisor::ControllerSpec::Kind::kComputedTorque;
+
+    fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
+    own_joint_ =
+        p_.filtered(joint_topic, "armloop/joint_state/joint" + std::to_string(options.joint),
+                    "joint = %0", {std::to_string(options.joint)});
+    state_reader_ = p_.reader(own_joint_, dds::loop_reader_qos(false));
+    if (centralized_) {
+      arm_reader_ = p_.reader(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
+                              dds::loop_reader_qos(false));
+    }
+    fdds::DataWriterQos command_qos = dds::loop_writer_qos();
+    if (rs.sample.mode() == "freerun") {
+      dds::set_deadline(
+          command_qos,
+          3 * std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6))));
+    }
+    command_writer_ =
+        p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), command_qos);
+    diag_writer_ = p_.writer(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
+                             dds::loop_writer_qos());
+    checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
+                                   dds::durable_writer_qos());
+    status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
+                               dds::status_reader_qos());
+    arm_.q = JointVector::Zero(cfg_.joint_count());
+    arm_.qdot = JointVector::Zero(cfg_.joint_count());
+  }
+
+  int run() {
+    // Ready: the plant's state writer, and the plant and the supervisor as command readers.
+    const bool matched = dds::wait_until(
+        [&] {
+          return subscription_matches(state_reader_) >= 1 &&
+                 (!centralized_ || subscription_matches(arm_reader_) >= 1) &&
+                 publication_matches(command_writer_) >= 2 &&
+                 publication_matches(diag_writer_) >= 1;
+        },
+        [] { return stop_requested(); }, options_.ready_timeout);
+    if (!matched) {
+      return fail(stop_requested()
+                      ? "stopped before the run started"
+                      : "the plant or the supervisor did not match within " +
+                            std::to_string(options_.ready_timeout.count() / 1000) + " s");
+    }
+    status_.publish(msg::PARTICIPANT_READY, run_id_);
+    spdlog::info("{}: ready ({})", status_.name(), controller_->name());
+
+    msg::JointState js;
+    auto last_state = std::chrono::steady_clock::now();
+    while (true) {
+      if (stop_requested()) return fail("stopped at step " + std::to_string(steps_));
+      if (!state_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(50)))) {
+        if (plant_finished()) break;
+        if (failed_) return 1;
+        if (std::chrono::steady_clock::now() - last_state > options_.idle_timeout) {
+          return fail("no state from the plant for " +
+                      std::to_string(options_.idle_timeout.count() / 1000) + " s");
+        }
+        continue;
+      }
+      while (dds::take_valid(state_reader_, js)) {
+        if (js.run_id() != run_id_ || js.joint() != options_.joint) continue;
+        last_state = std::chrono::steady_clock::now();
+        answer(js);
+      }
+    }
+    publish_checkpoint();
+    const auto ack = to_duration(std::chrono::seconds(2));
+    command_writer_->wait_for_acknowledgments(ack);
+    diag_writer_->wait_for_acknowledgments(ack);
+    checkpoint_writer_->wait_for_acknowledgments(ack);
+    status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(steps_));
+    spdlog::info("{}: done, {} steps", status_.name(), steps_);
+    return 0;
+  }
+
+ private:
+  int fail(const std::string& message) {
+    spdlog::error("{}: {}", status_.name(), message);
+    status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(steps_), message);
+    return 1;
+  }
+
+  // The plant published DONE (the run is over) or FAILED (this process ends too).
+  bool plant_finished() {
+    msg::ParticipantStatus s;
+    while (dds::take_valid(status_reader_, s)) {
+      if (s.participant() != "plant" || s.run_id() != run_id_) continue;
+      if (s.state() == msg::PARTICIPANT_DONE) plant_done_ = true;
+      if (s.state() == msg::PARTICIPANT_FAILED) {
+        fail("the plant failed: " + s.message().to_string());
+        failed_ = true;
+      }
+    }
+    return plant_done_;
+  }
+
+  // One step: the whole arm's measured state for a centralized controller (the PlantState of
+  // the same step), the reference, the controller, the command and the diagnostics.
+  void answer(const msg::JointState& js) {
+    const std::uint64_t k = js.step();
+    if (centralized_ && !read_arm(k)) return;
+    arm_.q[i_] = js.q();
+    arm_.qdot[i_] = js.qdot();
+    supervisor::sample_reference(cfg_, k, arm_, q_d_next_);
+    const JointOutput out = controller_->step(supervisor::joint_input(k, i_, arm_, q_d_next_));
+    command_.joint(static_cast<std::uint16_t>(options_.joint));
+    command_.run_id(run_id_);
+    command_.step(static_cast<std::uint32_t>(k));
+    command_.torque(out.u);
+    command_writer_->write(&command_);
+    diag_.joint(static_cast<std::uint16_t>(options_.joint));
+    diag_.run_id(run_id_);
+    diag_.step(static_cast<std::uint32_t>(k));
+    diag_.q_hat_next(out.q_hat_next);
+    diag_.model_error(out.model_error);
+    diag_.command_error(out.command_error);
+    diag_.k1(out.k1);
+    diag_.k2(out.k2);
+    diag_.k3(out.k3);
+    diag_.adaptation_active(out.adaptation_active);
+    diag_.model_sensitivity(out.model_sensitivity);
+    diag_.guard_events(controller_->guard_events());
+    diag_writer_->write(&diag_);
+    steps_ = k + 1;
+  }
+
+  // Waits (bounded) for the PlantState of step k: it is written just before the JointStates.
+  bool read_arm(std::uint64_t k) {
+    for (int tries = 0; tries < 1000; ++tries) {
+      msg::PlantState& s = plant_state_;
+      while (dds::take_valid(arm_reader_, s)) {
+        if (s.run_id() == run_id_ && s.step() == k) {
+          for (int j = 0; j < cfg_.joint_count(); ++j) {
+            arm_.q[j] = s.q()[static_cast<std::size_t>(j)];
+            arm_.qdot[j] = s.qdot()[static_cast<std::size_t>(j)];
+          }
+          return true;
+        }
+      }
+      arm_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(1)));
+    }
+    spdlog::error("{}: no PlantState for step {}", status_.name(), k);
+    return false;
+  }
+
+  void publish_checkpoint() {
+    const auto* pid = dynamic_cast<const NeuroPid*>(controller_.get());
+    if (pid == nullptr) return;
+    msg::JointCheckpoint c;
+    c.joint(static_cast<std::uint16_t>(options_.joint));
+    c.run_id(run_id_);
+    c.step(static_cast<std::uint32_t>(steps_));
+    c.checkpoint_text(supervisor::format_weights(*pid, options_.joint, cfg_.name));
+    checkpoint_writer_->write(&c);
+  }
+
+  dds::Participant& p_;
+  dds::StatusPublisher& status_;
+  const supervisor::RunConfig& cfg_;
+  std::uint64_t run_id_;
+  ControllerNodeOptions options_;
+  int i_;
+  std::unique_ptr<JointController> controller_;
+  bool centralized_ = false;
+  fdds::ContentFilteredTopic* own_joint_ = nullptr;
+  fdds::DataReader* state_reader_ = nullptr;
+  fdds::DataReader* arm_reader_ = nullptr;
+  fdds::DataReader* status_reader_ = nullptr;
+  fdds::DataWriter* command_writer_ = nullptr;
+  fdds::DataWriter* diag_writer_ = nullptr;
+  fdds::DataWriter* checkpoint_writer_ = nullptr;
+  ArmSignals arm_;
+  JointVector q_d_next_;
+  std::uint64_t steps_ = 0;
+  bool plant_done_ = false, failed_ = false;
+  msg::JointCommand command_;
+  msg::ControllerDiagnostics diag_;
+  msg::PlantState plant_state_;
+};
+
+}  // namespace
+
+int run_controller_node(const ControllerNodeOptions& options) {
+  const std::string name = "controller-" + std::to_string(options.joint);
+  dds::Participant participant(options.domain, options.profile, "armloop-" + name);
+  dds::StatusPublisher status(participant, name);
+  supervisor::ReceivedScenario received;
+  try {
+    received = supervisor::wait_for_scenario(participant, options.scenario_timeout);
+    if (options.joint < 1 || options.joint > received.cfg.joint_count()) {
+      throw ConfigError("--joint " + std::to_string(options.joint) + ": the scenario's arm has " +
+                        std::to_string(received.cfg.joint_count()) + " joints");
+    }
+  } catch (const ConfigError& e) {
+    spdlog::error("{}: {}", name, e.what());
+    status.publish(msg::PARTICIPANT_FAILED, received.sample.run_id(), 0, e.what());
+    return 2;
+  } catch (const std::runtime_error& e) {
+    spdlog::error("{}: {}", name, e.what());
+    status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
+    return 1;
+  }
+  try {
+    ControllerRun run(participant, status, received, options);
+    return run.run();
+  } catch (const std::exception& e) {  // a checkpoint that does not fit, DDS refusing an entity
+    spdlog::error("{}: {}", name, e.what());
+    status.publish(msg::PARTICIPANT_FAILED, received.sample.run_id(), 0, e.what());
+    return 2;
+  }
+}
+
+}  // namespace armloop::controller

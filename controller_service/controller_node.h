@@ -1,0 +1,24 @@
+// armloop-controller's DDS adapter: the controller of one joint. Reads only its own joint's
+// JointState (a content filter on joint), plus the scenario; writes its JointCommand and its
+// ControllerDiagnostics every step, and its learned weights (JointCheckpoint) at the end. The
+// centralized baseline computed_torque also reads PlantState (the whole arm), as it must.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace armloop::controller {
+
+struct ControllerNodeOptions {
+  int joint = 1;  // 1-based, as on the wire
+  int domain = 0;
+  std::string profile = "default";
+  std::chrono::milliseconds scenario_timeout{30000};
+  std::chrono::milliseconds ready_timeout{30000};
+  std::chrono::milliseconds idle_timeout{10000};  // no state for this long: the plant is gone
+};
+
+// Runs one run. Returns the exit code (0 done, 1 failed, 2 bad scenario or joint).
+int run_controller_node(const ControllerNodeOptions& options);
+
+}  // namespace armloop::controller

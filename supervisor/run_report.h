@@ -1,0 +1,22 @@
+// What an operator sees at the end of a run: the summary table on stdout and the figures of the
+// run directory (supervisor/plot_run.py; skipped with a warning without matplotlib).
+#pragma once
+
+#include <string>
+
+#include "supervisor/metrics.h"
+#include "supervisor/run_config.h"
+#include "supervisor/run_writer.h"
+
+namespace armloop::supervisor {
+
+void print_summary(const RunConfig& cfg, const RunMetrics& metrics, const RunTiming& timing,
+                   const std::string& dir);
+void draw_figures(const std::string& dir);
+// The path of a shipped helper script (plot_run.py, ...), in the source tree or installed; "" if
+// not found.
+std::string script_path(const std::string& name);
+// The Python that runs them: $ARMLOOP_PYTHON, else /usr/bin/python3.
+std::string python();
+
+}  // namespace armloop::supervisor

@@ -1,0 +1,57 @@
+// armloop-supervisor SCENARIO: scripts a distributed run (docs/architecture.md): publishes the
+// scenario, waits for the plant and every controller, starts the run, injects its events,
+// records every step and writes the run directory.
+// Exit codes: 0 complete, 1 failed or incomplete (the message names the process), 2 bad input.
+#include <spdlog/spdlog.h>
+
+#include <exception>
+
+#include "common/cli.h"
+#include "common/errors.h"
+#include "common/stop_signal.h"
+#include "supervisor/supervisor_node.h"
+
+int main(int argc, char** argv) {
+  using namespace armloop;
+  CLI::App app{"armloop-supervisor: scripts and records a distributed armloop run",
+               "armloop-supervisor"};
+  std::string log_level = "info";
+  cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
+  supervisor::SupervisorOptions o;
+  bool no_figures = false;
+  int ready_s = 30, stall_s = 10;
+  app.add_option("SCENARIO", o.scenario_path, "Scenario file (protobuf text format)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--mode", o.mode, "lockstep or freerun")
+      ->check(CLI::IsMember({"lockstep", "freerun"}))
+      ->capture_default_str();
+  app.add_option("--out", o.out_dir, "Run directory (default runs/<scenario name>)");
+  app.add_option("--seed", o.seed, "Replace the scenario's seed");
+  app.add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
+  app.add_option("--profile", o.profile,
+                 "Transport profile: default, udp, discovery-server, or an XML file")
+      ->capture_default_str();
+  app.add_flag("--no-figures", no_figures, "Do not draw the figures");
+  app.add_option("--ready-timeout-s", ready_s, "How long to wait for every process to be ready")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--stall-timeout-s", stall_s, "Fail when no sample arrives for this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
+  cli::apply_log_level(log_level);
+  o.figures = !no_figures;
+  o.ready_timeout = std::chrono::seconds(ready_s);
+  o.stall_timeout = std::chrono::seconds(stall_s);
+  install_stop_handlers();
+  try {
+    return supervisor::run_supervisor_node(o);
+  } catch (const ConfigError& e) {
+    spdlog::error("armloop-supervisor: {}", e.what());
+    return cli::kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("armloop-supervisor: {}", e.what());
+    return cli::kExitFailure;
+  }
+}

@@ -1,0 +1,496 @@
+#include "supervisor/supervisor_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <vector>
+
+#include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "common/dds_topics.h"
+#include "common/errors.h"
+#include "common/stop_signal.h"
+#include "supervisor/controller_setup.h"
+#include "supervisor/loop_parts.h"
+#include "supervisor/metrics.h"
+#include "supervisor/run_report.h"
+#include "supervisor/run_writer.h"
+#include "supervisor/scenario_loader.h"
+#include "supervisor/weights_io.h"
+
+namespace armloop::supervisor {
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+struct PeerStatus {
+  msg::ParticipantStatus last;
+  bool seen = false;
+  bool vanished = false;  // its writer lost liveliness (the process is gone)
+};
+
+// What arrived for one step.
+struct StepSamples {
+  bool has_state = false;
+  msg::PlantState state;
+  std::uint32_t command_mask = 0, diag_mask = 0;
+};
+
+class SupervisorRun {
+ public:
+  SupervisorRun(const SupervisorOptions& o, RunConfig cfg, std::string scenario_text,
+                std::vector<std::string> weights)
+      : o_(o),
+        cfg_(std::move(cfg)),
+        text_(std::move(scenario_text)),
+        weights_(std::move(weights)),
+        n_(cfg_.joint_count()),
+        p_(o.domain, o.profile, "armloop-supervisor"),
+        status_(p_, "supervisor") {
+    std::random_device rd;
+    run_id_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
+              static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
+    scenario_writer_ = p_.writer(p_.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic),
+                                 dds::durable_writer_qos());
+    event_writer_ = p_.writer(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
+                              dds::event_writer_qos());
+    status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
+                               dds::status_reader_qos());
+    state_reader_ = p_.reader(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
+                              dds::loop_reader_qos(true));
+    command_reader_ = p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
+                                dds::loop_reader_qos(true));
+    diag_reader_ = p_.reader(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
+                             dds::loop_reader_qos(true));
+    checkpoint_reader_ = p_.reader(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
+                                   dds::durable_reader_qos());
+    stats_reader_ = p_.reader(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
+                              dds::loop_reader_qos(true));
+    // Every step's samples, allocated once: state 0..N (N carries the last torque).
+    steps_.resize(cfg_.steps + 1);
+    commands_.resize(cfg_.steps * static_cast<std::size_t>(n_));
+    diags_.resize(cfg_.steps * static_cast<std::size_t>(n_));
+  }
+
+  int run() {
+    const auto start = Clock::now();
+    publish_scenario();
+    std::string why;
+    if (!wait_ready(why)) return finish_failed(why);
+    status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
+    publish_events();
+    const auto run_start = Clock::now();
+    spdlog::info("supervisor: run {:016x} started ({} steps, {})", run_id_, cfg_.steps, o_.mode);
+    const bool ok = record(why);
+    const double wall = std::chrono::duration<double>(Clock::now() - run_start).count();
+    publish_event(msg::EVENT_RUN_STOP, cfg_.steps, 0.0);
+    collect_checkpoints();
+    const int rc = write(wall, ok ? "" : why);
+    spdlog::debug("supervisor: total {:.2f} s",
+                  std::chrono::duration<double>(Clock::now() - start).count());
+    return rc;
+  }
+
+ private:
+  std::string who(int i) const { return i == 0 ? "plant" : "controller-" + std::to_string(i); }
+
+  void publish_scenario() {
+    msg::RunScenario s;
+    s.run_id(run_id_);
+    s.mode(o_.mode);
+    s.source_path(o_.scenario_path);
+    s.scenario_text(text_);
+    s.seed_override(o_.seed.has_value());
+    s.seed(o_.seed.value_or(0));
+    s.weights_text(weights_);
+    scenario_writer_->write(&s);
+  }
+
+  void publish_event(msg::EventKind kind, std::uint64_t step, double value) {
+    msg::ScenarioEvent e;
+    e.run_id(run_id_);
+    e.event_id(++event_id_);
+    e.kind(kind);
+    e.effective_step(static_cast<std::uint32_t>(step));
+    e.value(value);
+    e.joint(0);
+    event_writer_->write(&e);
+  }
+
+  // The scenario's events, each with its effective step, then the start (same writer, reliable,
+  // in order: the plant holds every event before it sees the start).
+  void publish_events() {
+    for (const EventSpec& e : cfg_.events) {
+      publish_event(msg::EVENT_PAYLOAD_MASS, e.step, e.value);
+      events_.push_back({e.step, static_cast<double>(e.step) * cfg_.dt(), "payload", e.value, 0});
+    }
+    publish_event(msg::EVENT_RUN_START, 0, 0.0);
+  }
+
+  // Takes status samples; records who is where, and who vanished (liveliness lost).
+  void poll_status() {
+    msg::ParticipantStatus s;
+    fdds::SampleInfo info;
+    while (status_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {
+        // The instance lost its writer: find its name from the key.
+        msg::ParticipantStatus key;
+        status_reader_->get_key_value(&key, info.instance_handle);
+        auto it = peers_.find(key.participant().to_string());
+        if (it != peers_.end() && info.instance_state != fdds::ALIVE_INSTANCE_STATE) {
+          it->second.vanished = true;
+        }
+        continue;
+      }
+      if (s.run_id() != run_id_ && s.state() != msg::PARTICIPANT_STARTING) continue;
+      PeerStatus& peer = peers_[s.participant().to_string()];
+      peer.last = s;
+      peer.seen = true;
+      peer.vanished = false;
+    }
+  }
+
+  // A peer that failed or vanished, named with its message; "" if none.
+  std::string peer_problem() const {
+    for (int i = 0; i <= n_; ++i) {
+      const auto it = peers_.find(who(i));
+      if (it == peers_.end()) continue;
+      const PeerStatus& p = it->second;
+      if (p.vanished && p.last.state() != msg::PARTICIPANT_DONE) {
+        return who(i) + " vanished (no liveliness for " +
+               std::to_string(dds::kStatusLease.count()) + " ms) in state " +
+               dds::state_name(p.last.state());
+      }
+      if (p.last.state() == msg::PARTICIPANT_FAILED && p.last.run_id() == run_id_) {
+        return who(i) + " failed: " + p.last.message().to_string();
+      }
+    }
+    return "";
+  }
+
+  bool wait_ready(std::string& why) {
+    const auto ready = [&](int i) {
+      const auto it = peers_.find(who(i));
+      return it != peers_.end() && it->second.last.run_id() == run_id_ &&
+             it->second.last.state() == msg::PARTICIPANT_READY;
+    };
+    const bool ok = dds::wait_until(
+        [&] {
+          poll_status();
+          if (!peer_problem().empty()) return true;
+          for (int i = 0; i <= n_; ++i) {
+            if (!ready(i)) return false;
+          }
+          return true;
+        },
+        [] { return stop_requested(); }, o_.ready_timeout);
+    why = peer_problem();
+    if (ok && why.empty()) return true;
+    if (!why.empty()) return false;
+    if (stop_requested()) {
+      why = "stopped before the run started";
+      return false;
+    }
+    std::string missing;
+    for (int i = 0; i <= n_; ++i) {
+      if (ready(i)) continue;
+      const auto it = peers_.find(who(i));
+      missing += (missing.empty() ? "" : ", ") + who(i) + " (" +
+                 (it == peers_.end() ? std::string("never seen")
+                                     : dds::state_name(it->second.last.state())) +
+                 ")";
+    }
+    why = "not ready within " + std::to_string(o_.ready_timeout.count() / 1000) + " s: " + missing +
+          " on domain " + std::to_string(o_.domain);
+    return false;
+  }
+
+  // Drains the loop readers into the step arrays; true if anything arrived.
+  bool drain() {
+    bool any = false;
+    while (dds::take_valid(state_reader_, state_)) {
+      any = true;
+      if (state_.run_id() != run_id_ || state_.step() > cfg_.steps) continue;
+      StepSamples& s = steps_[state_.step()];
+      s.state = state_;
+      s.has_state = true;
+    }
+    msg::JointCommand c;
+    while (dds::take_valid(command_reader_, c)) {
+      any = true;
+      const int j = c.joint() - 1;
+      if (c.run_id() != run_id_ || c.step() >= cfg_.steps || j < 0 || j >= n_) continue;
+      commands_[c.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] = c;
+      steps_[c.step()].command_mask |= 1u << j;
+    }
+    msg::ControllerDiagnostics d;
+    while (dds::take_valid(diag_reader_, d)) {
+      any = true;
+      const int j = d.joint() - 1;
+      if (d.run_id() != run_id_ || d.step() >= cfg_.steps || j < 0 || j >= n_) continue;
+      diags_[d.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] = d;
+      steps_[d.step()].diag_mask |= 1u << j;
+    }
+    msg::LoopStatistics st;
+    while (dds::take_valid(stats_reader_, st)) {
+      if (st.run_id() == run_id_ && st.participant() == "plant-run") run_stats_ = st;
+    }
+    return any;
+  }
+
+  bool complete_up_to(std::uint64_t k) const {
+    const std::uint32_t all = (1u << n_) - 1u;
+    for (; recorded_ < k; ++recorded_) {
+      const StepSamples& s = steps_[recorded_];
+      if (!s.has_state || s.command_mask != all || s.diag_mask != all) return false;
+    }
+    return true;
+  }
+
+  // Receives until the plant is done and every sample is in (or the run failed).
+  bool record(std::string& why) {
+    auto last_sample = Clock::now();
+    std::uint64_t next_progress = cfg_.steps / 10;
+    const bool tty = isatty(fileno(stderr)) != 0;
+    while (true) {
+      state_reader_->wait_for_unread_message({0, 20000000});
+      if (drain()) last_sample = Clock::now();
+      poll_status();
+      complete_up_to(cfg_.steps);
+      while (next_progress > 0 && recorded_ >= next_progress && next_progress <= cfg_.steps) {
+        if (tty) {
+          std::fprintf(stderr, "\r[%3d%%] step %llu/%llu",
+                       static_cast<int>(100 * next_progress / cfg_.steps),
+                       static_cast<unsigned long long>(next_progress),
+                       static_cast<unsigned long long>(cfg_.steps));
+          if (next_progress >= cfg_.steps) std::fprintf(stderr, "\n");
+        } else {
+          spdlog::info("supervisor: step {}/{}", next_progress, cfg_.steps);
+        }
+        next_progress += std::max<std::uint64_t>(1, cfg_.steps / 10);
+      }
+      const auto plant = peers_.find("plant");
+      const bool plant_done =
+          plant != peers_.end() && plant->second.last.state() == msg::PARTICIPANT_DONE;
+      if (plant_done && recorded_ >= cfg_.steps && steps_[cfg_.steps].has_state) return true;
+      if (plant_done && Clock::now() - last_sample > std::chrono::seconds(2)) {
+        why = "the plant finished but samples are missing";
+        return false;
+      }
+      why = peer_problem();
+      if (!why.empty()) {
+        // Let what is already in flight arrive before giving up.
+        drain();
+        return false;
+      }
+      if (stop_requested()) {
+        why = "stopped at step " + std::to_string(recorded_);
+        return false;
+      }
+      if (Clock::now() - last_sample > o_.stall_timeout) {
+        why = "no sample for " + std::to_string(o_.stall_timeout.count() / 1000) + " s at step " +
+              std::to_string(recorded_);
+        return false;
+      }
+    }
+  }
+
+  void collect_checkpoints() {
+    // Each controller writes its checkpoint before it reports DONE; wait for those briefly.
+    dds::wait_until(
+        [&] {
+          poll_status();
+          for (int i = 1; i <= n_; ++i) {
+            const auto it = peers_.find(who(i));
+            if (it == peers_.end()) return false;
+            const auto st = it->second.last.state();
+            if (st != msg::PARTICIPANT_DONE && st != msg::PARTICIPANT_FAILED &&
+                !it->second.vanished)
+              return false;
+          }
+          return true;
+        },
+        [] { return false; }, std::chrono::seconds(5));
+    msg::JointCheckpoint c;
+    while (dds::take_valid(checkpoint_reader_, c)) {
+      if (c.run_id() == run_id_ && c.joint() >= 1 && c.joint() <= n_) {
+        checkpoints_[c.joint() - 1] = c.checkpoint_text();
+      }
+    }
+  }
+
+  RunRecord build_record() const {
+    RunRecord rec;
+    rec.joint_count = n_;
+    rec.steps_expected = cfg_.steps;
+    rec.steps.reserve(cfg_.steps);
+    rec.joints.reserve(cfg_.steps * static_cast<std::size_t>(n_));
+    for (const auto& c : cfg_.controllers) rec.controller.push_back(c.label());
+    rec.events = events_;
+    rec.guard_events.assign(static_cast<std::size_t>(n_), 0);
+    controller::ArmSignals arm;
+    JointVector q_d_next;
+    const std::uint32_t all = (1u << n_) - 1u;
+    for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
+      const StepSamples& s = steps_[k];
+      if (!s.has_state || s.command_mask != all || s.diag_mask != all) ++rec.samples_lost;
+      if (!s.has_state) continue;  // nothing to show for this step
+      sample_reference(cfg_, k, arm, q_d_next);
+      rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.state.payload_mass()});
+      const StepSamples& next = steps_[k + 1];
+      for (int i = 0; i < n_; ++i) {
+        const std::size_t at = k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i);
+        const auto u = static_cast<std::size_t>(i);
+        controller::JointOutput out;
+        if (s.diag_mask & (1u << i)) {
+          const auto& d = diags_[at];
+          out.q_hat_next = d.q_hat_next();
+          out.model_error = d.model_error();
+          out.command_error = d.command_error();
+          out.model_sensitivity = d.model_sensitivity();
+          out.k1 = d.k1();
+          out.k2 = d.k2();
+          out.k3 = d.k3();
+          out.adaptation_active = d.adaptation_active();
+          rec.guard_events[u] = d.guard_events();
+        }
+        // The torque the plant applied (state k+1 reports it); else the command, limited.
+        double applied = controller::kNoValue;
+        if (next.has_state) {
+          applied = next.state.torque_prev()[u];
+        } else if (s.command_mask & (1u << i)) {
+          applied = applied_torque(cfg_, commands_[at].torque());
+        }
+        rec.joints.push_back(joint_row(s.state.q_true()[u], s.state.qdot_true()[u], s.state.q()[u],
+                                       s.state.qdot()[u], arm.q_d[i], applied, out));
+      }
+    }
+    return rec;
+  }
+
+  RunTiming timing(double wall) const {
+    RunTiming t;
+    t.wall_time_s = wall;
+    t.steps_per_second = static_cast<double>(cfg_.steps) / wall;
+    if (run_stats_) {
+      LoopTiming l;
+      l.latency_p50_us = run_stats_->latency_p50_us();
+      l.latency_p99_us = run_stats_->latency_p99_us();
+      l.latency_max_us = run_stats_->latency_max_us();
+      l.period_mean_us = run_stats_->period_mean_us();
+      l.period_stddev_us = run_stats_->period_stddev_us();
+      l.period_max_us = run_stats_->period_max_us();
+      l.missed_deadlines = run_stats_->missed_deadlines();
+      l.soft_timeouts = run_stats_->soft_timeouts();
+      t.loop = l;
+    }
+    for (int i = 0; i <= n_; ++i) {
+      const auto it = peers_.find(who(i));
+      if (it == peers_.end()) continue;
+      const auto& s = it->second.last;
+      t.processes.push_back({who(i), s.host().to_string(), s.pid(), s.startup_s()});
+    }
+    return t;
+  }
+
+  int write(double wall, const std::string& failure) {
+    const std::string dir = o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir;
+    const RunRecord rec = build_record();
+    const RunMetrics metrics = compute_metrics(cfg_, rec);
+    const RunTiming t = timing(wall);
+    try {
+      write_run(dir, cfg_, o_.mode, rec, metrics, t);
+      for (int i = 0; i < n_; ++i) {
+        const std::string target = weights_target(cfg_, i, dir);
+        if (target.empty()) continue;
+        const auto it = checkpoints_.find(i);
+        if (it == checkpoints_.end()) {
+          spdlog::warn("supervisor: joint {}: no checkpoint received, {} not written", i + 1,
+                       target);
+          continue;
+        }
+        write_weights_text(target, it->second);
+      }
+    } catch (const InputError& e) {
+      spdlog::error("supervisor: {}", e.what());
+      status_.publish(msg::PARTICIPANT_FAILED, run_id_, 0, e.what());
+      return 1;
+    }
+    if (o_.figures) draw_figures(dir);
+    print_summary(cfg_, metrics, t, dir);
+    const bool complete = rec.samples_lost == 0 && rec.steps.size() == cfg_.steps;
+    if (!failure.empty() || !complete) {
+      const std::string why =
+          failure.empty() ? std::to_string(rec.samples_lost) + " steps lost" : failure;
+      std::fprintf(stderr, "armloop-supervisor: run incomplete: %s\n", why.c_str());
+      status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(recorded_), why);
+      return 1;
+    }
+    status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
+    return 0;
+  }
+
+  int finish_failed(const std::string& why) {
+    std::fprintf(stderr, "armloop-supervisor: %s\n", why.c_str());
+    status_.publish(msg::PARTICIPANT_FAILED, run_id_, 0, why);
+    publish_event(msg::EVENT_RUN_STOP, 0, 0.0);
+    return 1;
+  }
+
+  SupervisorOptions o_;
+  RunConfig cfg_;
+  std::string text_;
+  std::vector<std::string> weights_;
+  int n_;
+  dds::Participant p_;
+  dds::StatusPublisher status_;
+  std::uint64_t run_id_ = 0;
+  std::uint64_t event_id_ = 0;
+  fdds::DataWriter* scenario_writer_ = nullptr;
+  fdds::DataWriter* event_writer_ = nullptr;
+  fdds::DataReader* status_reader_ = nullptr;
+  fdds::DataReader* state_reader_ = nullptr;
+  fdds::DataReader* command_reader_ = nullptr;
+  fdds::DataReader* diag_reader_ = nullptr;
+  fdds::DataReader* checkpoint_reader_ = nullptr;
+  fdds::DataReader* stats_reader_ = nullptr;
+  std::map<std::string, PeerStatus> peers_;
+  std::vector<StepSamples> steps_;
+  std::vector<msg::JointCommand> commands_;
+  std::vector<msg::ControllerDiagnostics> diags_;
+  std::vector<EventRow> events_;
+  std::map<int, std::string> checkpoints_;
+  std::optional<msg::LoopStatistics> run_stats_;
+  msg::PlantState state_;
+  mutable std::uint64_t recorded_ = 0;  // steps 0..recorded_-1 are complete
+};
+
+}  // namespace
+
+int run_supervisor_node(const SupervisorOptions& o) {
+  RunConfig cfg;
+  std::string text;
+  std::vector<std::string> weights;
+  try {
+    text = read_scenario_text(o.scenario_path);
+    cfg = parse_scenario(text, o.scenario_path, o.seed);
+    for (const auto& spec : cfg.controllers) {
+      weights.push_back(spec.load_weights.empty() ? "" : read_weights_text(spec.load_weights));
+    }
+    if (cfg.joint_count() > 31) throw ConfigError(o.scenario_path + ": at most 31 joints");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armloop-supervisor: %s\n", e.what());
+    return 2;
+  }
+  SupervisorRun run(o, std::move(cfg), std::move(text), std::move(weights));
+  return run.run();
+}
+
+}  // namespace armloop::supervisor
