@@ -42,6 +42,12 @@ void StatusPublisher::publish(msg::ParticipantState state, std::uint64_t run_id,
   writer_->write(&s);
 }
 
+void StatusPublisher::flush(std::chrono::milliseconds timeout) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  writer_->wait_for_acknowledgments(
+      {static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)});
+}
+
 std::string state_name(msg::ParticipantState state) {
   switch (state) {
     case msg::PARTICIPANT_STARTING:

@@ -19,6 +19,9 @@ class StatusPublisher {
   void publish(msg::ParticipantState state, std::uint64_t run_id, std::uint32_t step = 0,
                const std::string& message = "");
   const std::string& name() const { return name_; }
+  // Waits (bounded) until every matched reader acknowledged the statuses: call before exiting, so
+  // that the last status (DONE, FAILED) is not lost with the process.
+  void flush(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
 
  private:
   fdds::DataWriter* writer_;

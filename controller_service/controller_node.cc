@@ -61,10 +61,12 @@ class ControllerRun {
     own_joint_ =
         p_.filtered(joint_topic, "armloop/joint_state/joint" + std::to_string(options.joint),
                     "joint = %0", {std::to_string(options.joint)});
-    state_reader_ = p_.reader(own_joint_, dds::loop_reader_qos(false));
+    // Every state, in order (keep all): the controller's delay lines (eq. 2) need consecutive
+    // steps, and in freerun a late answer is still recorded; the plant uses the newest one.
+    state_reader_ = p_.reader(own_joint_, dds::loop_reader_qos(true));
     if (centralized_) {
       arm_reader_ = p_.reader(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
-                              dds::loop_reader_qos(false));
+                              dds::loop_reader_qos(true));
     }
     fdds::DataWriterQos command_qos = dds::loop_writer_qos();
     if (rs.sample.mode() == "freerun") {
@@ -124,7 +126,8 @@ class ControllerRun {
     }
     publish_checkpoint();
     const auto ack = to_duration(std::chrono::seconds(2));
-    command_writer_->wait_for_acknowledgments(ack);
+    // The supervisor must hold the last diagnostics and the checkpoint; the plant has already
+    // used (or no longer needs) every command, and may be gone: no wait on those.
     diag_writer_->wait_for_acknowledgments(ack);
     checkpoint_writer_->wait_for_acknowledgments(ack);
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(steps_));
@@ -142,7 +145,18 @@ class ControllerRun {
   // The plant published DONE (the run is over) or FAILED (this process ends too).
   bool plant_finished() {
     msg::ParticipantStatus s;
-    while (dds::take_valid(status_reader_, s)) {
+    fdds::SampleInfo info;
+    while (status_reader_->take_next_sample(&s, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {
+        msg::ParticipantStatus key;
+        status_reader_->get_key_value(&key, info.instance_handle);
+        if (key.participant() == "plant" && !plant_done_ && !failed_) {
+          fail("the plant vanished (its status lost liveliness)");
+          failed_ = true;
+        }
+        continue;
+      }
       if (s.participant() != "plant" || s.run_id() != run_id_) continue;
       if (s.state() == msg::PARTICIPANT_DONE) plant_done_ = true;
       if (s.state() == msg::PARTICIPANT_FAILED) {
@@ -253,18 +267,23 @@ int run_controller_node(const ControllerNodeOptions& options) {
   } catch (const ConfigError& e) {
     spdlog::error("{}: {}", name, e.what());
     status.publish(msg::PARTICIPANT_FAILED, received.sample.run_id(), 0, e.what());
+    status.flush();
     return 2;
   } catch (const std::runtime_error& e) {
     spdlog::error("{}: {}", name, e.what());
     status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
+    status.flush();
     return 1;
   }
   try {
     ControllerRun run(participant, status, received, options);
-    return run.run();
+    const int rc = run.run();
+    status.flush();
+    return rc;
   } catch (const std::exception& e) {  // a checkpoint that does not fit, DDS refusing an entity
     spdlog::error("{}: {}", name, e.what());
     status.publish(msg::PARTICIPANT_FAILED, received.sample.run_id(), 0, e.what());
+    status.flush();
     return 2;
   }
 }

@@ -351,15 +351,19 @@ int run_plant_node(const PlantNodeOptions& options) {
   } catch (const ConfigError& e) {
     spdlog::error("plant: {}", e.what());
     status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
+    status.flush();
     return 2;
   } catch (const std::runtime_error& e) {
     spdlog::error("plant: {}", e.what());
     status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
+    status.flush();
     return 1;
   }
   spdlog::info("plant: scenario '{}' (run {:016x})", received.cfg.name, received.sample.run_id());
   PlantRun run(participant, status, received, options);
-  return run.run();
+  const int rc = run.run();
+  status.flush();
+  return rc;
 }
 
 }  // namespace armloop::plant

@@ -19,8 +19,8 @@ target_compile_definitions(supervisor_io PRIVATE
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 
 armloop_executable(armloop
-  SOURCES armloop_main.cc
-  DEPS supervisor_io supervisor_core armloop::cli spdlog::spdlog)
+  SOURCES armloop_main.cc launcher.cc
+  DEPS supervisor_io supervisor_core armloop::cli armloop::dds_runtime spdlog::spdlog)
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")

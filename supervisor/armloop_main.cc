@@ -1,5 +1,6 @@
 // armloop: the bench's launcher.
-//   armloop run SCENARIO [--mode inprocess] [--out DIR]   run a scenario, write the run directory
+//   armloop run SCENARIO [--mode lockstep|freerun|inprocess] [--out DIR] [--domain ID]
+//               [--profile NAME]                          run a scenario, write the run directory
 //   armloop compare RUN...                                 metrics of several runs side by side
 // Exit codes: 0 done, 1 the run failed, 2 bad flags or a bad scenario file (nothing was run).
 #include <google/protobuf/struct.pb.h>
@@ -18,9 +19,11 @@
 
 #include "common/cli.h"
 #include "common/errors.h"
+#include "common/stop_signal.h"
 #include "controller_service/neuro_pid.h"
 #include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
+#include "supervisor/launcher.h"
 #include "supervisor/metrics.h"
 #include "supervisor/run_report.h"
 #include "supervisor/run_writer.h"
@@ -32,18 +35,12 @@ namespace fs = std::filesystem;
 using namespace armloop;
 
 int run_command(const std::string& scenario_path, const std::string& mode, std::string out_dir,
-                bool figures, std::optional<std::uint64_t> seed) {
+                bool figures, std::optional<std::uint64_t> seed, bool probe) {
   supervisor::RunConfig cfg;
   try {
     cfg = supervisor::load_scenario(scenario_path, seed);
   } catch (const ConfigError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
-    return cli::kExitUsage;
-  }
-  if (mode != "inprocess") {
-    std::cerr << "armloop run: --mode " << mode
-              << ": only 'inprocess' is built so far (lockstep and freerun come with the "
-                 "distributed run)\n";
     return cli::kExitUsage;
   }
   if (out_dir.empty()) out_dir = "runs/" + cfg.name;
@@ -58,6 +55,7 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
 
   supervisor::RunRecord record;
   supervisor::InProcessOptions options;
+  options.true_sensitivity = probe;
   if (isatty(fileno(stderr)))
     options.progress = [&](std::uint64_t k) {
       std::fprintf(stderr, "\r[%3d%%] step %llu/%llu", static_cast<int>(100 * k / cfg.steps),
@@ -191,12 +189,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   auto* run = app.add_subcommand("run", "Run a scenario and write its run directory");
-  std::string scenario, mode = "inprocess", out;
-  bool no_figures = false;
+  std::string scenario, mode = "lockstep", out, profile = "default";
+  bool no_figures = false, no_probe = false;
+  int domain = 0;
   run->add_option("SCENARIO", scenario, "Scenario file (protobuf text format)")
       ->required()
       ->check(CLI::ExistingFile);
-  run->add_option("--mode", mode, "inprocess (lockstep and freerun: distributed run)")
+  run->add_option("--mode", mode,
+                  "lockstep or freerun: plant, controllers and supervisor as separate processes "
+                  "over DDS; inprocess: the reference loop in this process")
       ->check(CLI::IsMember({"inprocess", "lockstep", "freerun"}))
       ->capture_default_str();
   run->add_option("--out", out, "Run directory (default runs/<scenario name>)");
@@ -204,6 +205,16 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   run->add_option("--seed", seed,
                   "Replace the scenario's seed (initial weights, measurement noise)");
+  run->add_option("--domain", domain, "DDS domain id of the run (0..232; distributed modes)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  run->add_option("--profile", profile,
+                  "DDS transport profile: default, udp, discovery-server, or an XML file "
+                  "(distributed modes)")
+      ->capture_default_str();
+  run->add_flag("--no-sensitivity-probe", no_probe,
+                "inprocess: skip the analysis-only finite difference of the plant (its record "
+                "column sens_true is then NaN, as in distributed runs)");
 
   auto* compare = app.add_subcommand("compare", "Compare the metrics of run directories");
   std::vector<std::string> runs;
@@ -213,6 +224,19 @@ int main(int argc, char** argv) {
 
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
-  if (*run) return run_command(scenario, mode, out, !no_figures, seed);
+  if (*run && mode != "inprocess") {
+    install_stop_handlers();
+    supervisor::LaunchOptions o;
+    o.scenario_path = scenario;
+    o.mode = mode;
+    o.out_dir = out;
+    o.seed = seed;
+    o.domain = domain;
+    o.profile = profile;
+    o.log_level = log_level;
+    o.figures = !no_figures;
+    return supervisor::launch_distributed(o);
+  }
+  if (*run) return run_command(scenario, mode, out, !no_figures, seed, !no_probe);
   return compare_command(runs, plot);
 }

@@ -431,9 +431,11 @@ class SupervisorRun {
           failure.empty() ? std::to_string(rec.samples_lost) + " steps lost" : failure;
       std::fprintf(stderr, "armloop-supervisor: run incomplete: %s\n", why.c_str());
       status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(recorded_), why);
+      status_.flush();
       return 1;
     }
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
+    status_.flush();
     return 0;
   }
 
@@ -441,6 +443,7 @@ class SupervisorRun {
     std::fprintf(stderr, "armloop-supervisor: %s\n", why.c_str());
     status_.publish(msg::PARTICIPANT_FAILED, run_id_, 0, why);
     publish_event(msg::EVENT_RUN_STOP, 0, 0.0);
+    status_.flush();
     return 1;
   }
 
@@ -490,7 +493,7 @@ int run_supervisor_node(const SupervisorOptions& o) {
     return 2;
   }
   SupervisorRun run(o, std::move(cfg), std::move(text), std::move(weights));
-  return run.run();
+  return run.run();  // flushes its last status itself
 }
 
 }  // namespace armloop::supervisor

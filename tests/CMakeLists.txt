@@ -76,3 +76,28 @@ set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 600 RU
 add_test(NAME clang_format
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(clang_format PROPERTIES LABELS "lint" TIMEOUT 120)
+
+# The distributed run: real processes over Fast DDS on loopback, one domain id per test.
+set(distributed_test bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/distributed_test.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set(identity_nominal nominal nominal-normalized nominal-fixed_pid-w10 nominal-computed_torque)
+set(identity_mismatch mismatch mismatch-normalized mismatch-computed_torque)
+set(identity_payload payload payload-normalized payload-fixed_pid payload-computed_torque)
+set(identity_generalization generalization generalization-normalized)
+set(identity_noisy noisy noisy-normalized noisy-computed_torque)
+set(domain 60)
+foreach(family nominal mismatch payload generalization noisy)
+  add_test(NAME distributed_lockstep_identity_${family}
+           COMMAND ${distributed_test} identity ${domain} ${identity_${family}})
+  set_tests_properties(distributed_lockstep_identity_${family} PROPERTIES LABELS "distributed"
+                       TIMEOUT 300)
+  math(EXPR domain "${domain} + 1")
+endforeach()
+add_test(NAME distributed_freerun COMMAND ${distributed_test} freerun 70)
+add_test(NAME distributed_missing_controller COMMAND ${distributed_test} missing_controller 71)
+add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72 73)
+add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
+set_tests_properties(distributed_freerun distributed_missing_controller distributed_two_domains
+                     PROPERTIES LABELS "distributed" TIMEOUT 120)
+# It compares /dev/shm before and after: nothing else may run meanwhile.
+set_tests_properties(distributed_sigint PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)

@@ -14,8 +14,8 @@ fail() {
   exit 1
 }
 
-"$bin" run "$src/supervisor/scenarios/payload-normalized.textproto" --out "$tmp/n" --no-figures > /dev/null
-"$bin" run "$src/supervisor/scenarios/payload-fixed_pid-w10.textproto" --out "$tmp/f" --no-figures > /dev/null
+"$bin" run --mode inprocess "$src/supervisor/scenarios/payload-normalized.textproto" --out "$tmp/n" --no-figures > /dev/null
+"$bin" run --mode inprocess "$src/supervisor/scenarios/payload-fixed_pid-w10.textproto" --out "$tmp/f" --no-figures > /dev/null
 
 # The expected cells, computed here from summary.json independently of the scripts' code.
 expect=$("$py" - "$tmp/n" "$tmp/f" <<'PY'

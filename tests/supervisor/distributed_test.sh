@@ -1,0 +1,157 @@
+#!/usr/bin/env bash
+# The distributed run as real processes on loopback (docs/architecture.md, the sync contract).
+# Each case uses its own DDS domain id, so cases can run in parallel.
+#   distributed_test.sh BUILD_DIR SOURCE_DIR CASE [ARGS]
+# Cases:
+#   identity DOMAIN SCENARIO...  lockstep records (and weight checkpoints) bit-identical to in-process
+#   freerun DOMAIN               a 5 s free run completes and reports its loop statistics
+#   missing_controller DOMAIN    a controller that never starts: the supervisor fails, naming it,
+#                                within a bounded time
+#   two_domains DOMAIN_A DOMAIN_B  two runs at once on different domains do not interfere
+#   sigint DOMAIN                Ctrl-C to the launcher stops every child: no orphan, no
+#                                shared-memory segment left behind
+set -euo pipefail
+build=$1
+src=$2
+case_name=$3
+shift 3
+armloop="$build/supervisor/armloop"
+supervisor="$build/supervisor/armloop-supervisor"
+plant="$build/plant_service/armloop-plant"
+controller="$build/controller_service/armloop-controller"
+scen="$src/supervisor/scenarios"
+tmp=$(mktemp -d)
+started=()
+cleanup() {
+  # Only what this test started, by PID.
+  for pid in "${started[@]}"; do kill -KILL "$pid" 2> /dev/null || true; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+fail() {
+  echo "distributed[$case_name]: FAIL: $*" >&2
+  exit 1
+}
+log() { echo "distributed[$case_name]: $*"; }
+
+# same_record A B: record.csv and events.csv byte for byte, and every weight checkpoint.
+same_record() {
+  cmp -s "$1/record.csv" "$2/record.csv" || fail "record.csv differs: $1 vs $2"
+  cmp -s "$1/events.csv" "$2/events.csv" || fail "events.csv differs: $1 vs $2"
+  for w in "$1"/weights-*.textproto; do
+    [[ -e $w ]] || continue
+    cmp -s "$w" "$2/$(basename "$w")" || fail "$(basename "$w") differs"
+  done
+}
+
+summary() {  # summary FILE EXPR: a value of summary.json
+  /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"
+}
+
+case $case_name in
+  identity)
+    domain=$1
+    shift
+    for s in "$@"; do
+      "$armloop" run --mode inprocess --no-sensitivity-probe "$scen/$s.textproto" \
+        --out "$tmp/$s-inprocess" --no-figures > /dev/null
+      "$armloop" run --mode lockstep --domain "$domain" "$scen/$s.textproto" \
+        --out "$tmp/$s-lockstep" --no-figures > "$tmp/$s.out" 2>&1 \
+        || { cat "$tmp/$s.out"; fail "$s: lockstep run failed"; }
+      same_record "$tmp/$s-inprocess" "$tmp/$s-lockstep"
+      [[ $(summary "$tmp/$s-lockstep/summary.json" "d['complete']") == True ]] || fail "$s: incomplete"
+      [[ $(summary "$tmp/$s-lockstep/summary.json" "d['mode']") == lockstep ]] || fail "$s: mode"
+      log "$s: lockstep record identical to in-process ($(wc -l < "$tmp/$s-lockstep/record.csv") lines)"
+    done
+    ;;
+  freerun)
+    domain=$1
+    "$armloop" run --mode freerun --domain "$domain" "$src/tests/supervisor/data/freerun-5s.textproto" \
+      --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 || { cat "$tmp/fr.out"; fail "freerun failed"; }
+    j="$tmp/fr/summary.json"
+    [[ $(summary "$j" "d['steps_recorded']") == 2500 ]] || fail "steps_recorded"
+    [[ $(summary "$j" "d['complete']") == True ]] || fail "incomplete: $(summary "$j" "d['samples_lost']") lost"
+    for key in p50 p99 max; do
+      [[ $(summary "$j" "d['timing']['latency_us']['$key'] > 0") == True ]] || fail "latency $key missing"
+    done
+    # The absolute-time loop holds the mean period on dt = 2 ms (jitter moves single periods only).
+    [[ $(summary "$j" "abs(d['timing']['period_us']['mean'] - 2000) < 100") == True ]] \
+      || fail "mean period $(summary "$j" "d['timing']['period_us']['mean']") us"
+    [[ $(summary "$j" "'missed_deadlines' in d['timing']") == True ]] || fail "missed_deadlines missing"
+    [[ $(summary "$j" "len(d['timing']['processes'])") == 3 ]] || fail "processes"
+    log "$(grep '^loop:' "$tmp/fr.out")"
+    ;;
+  missing_controller)
+    domain=$1
+    common=(--domain "$domain")
+    "$supervisor" "$scen/payload.textproto" --out "$tmp/run" --no-figures --ready-timeout-s 3 \
+      "${common[@]}" > "$tmp/sup.out" 2> "$tmp/sup.err" &
+    sup=$!
+    started+=("$sup")
+    "$plant" "${common[@]}" --ready-timeout-s 3 > "$tmp/plant.out" 2>&1 &
+    started+=($!)
+    "$controller" --joint 1 "${common[@]}" --ready-timeout-s 3 --idle-timeout-s 3 > "$tmp/c1.out" 2>&1 &
+    started+=($!)
+    start=$SECONDS
+    rc=0
+    wait "$sup" || rc=$?
+    elapsed=$((SECONDS - start))
+    [[ $rc -eq 1 ]] || fail "supervisor exit $rc, expected 1"
+    grep -q "controller-2" "$tmp/sup.err" || fail "message does not name controller-2: $(cat "$tmp/sup.err")"
+    [[ $elapsed -le 15 ]] || fail "took $elapsed s"
+    log "supervisor failed after $elapsed s: $(head -1 "$tmp/sup.err")"
+    ;;
+  two_domains)
+    a=$1
+    b=$2
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scen/payload-normalized.textproto" \
+      --out "$tmp/ref-n" --no-figures > /dev/null
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scen/payload-fixed_pid-w10.textproto" \
+      --out "$tmp/ref-f" --no-figures > /dev/null
+    "$armloop" run --domain "$a" "$scen/payload-normalized.textproto" --out "$tmp/a" --no-figures \
+      > "$tmp/a.out" 2>&1 &
+    pa=$!
+    started+=("$pa")
+    "$armloop" run --domain "$b" "$scen/payload-fixed_pid-w10.textproto" --out "$tmp/b" --no-figures \
+      > "$tmp/b.out" 2>&1 &
+    pb=$!
+    started+=("$pb")
+    wait "$pa" || { cat "$tmp/a.out"; fail "run on domain $a failed"; }
+    wait "$pb" || { cat "$tmp/b.out"; fail "run on domain $b failed"; }
+    same_record "$tmp/ref-n" "$tmp/a"
+    same_record "$tmp/ref-f" "$tmp/b"
+    log "domains $a and $b: both records identical to their in-process references"
+    ;;
+  sigint)
+    domain=$1
+    shm_before=$(ls /dev/shm | sort)
+    "$armloop" run --mode freerun --domain "$domain" "$scen/payload.textproto" --out "$tmp/run" \
+      --no-figures > "$tmp/run.out" 2>&1 &
+    launcher=$!
+    started+=("$launcher")
+    # Wait (bounded) until the run is under way: the plant's loop statistics reach the log only
+    # while stepping, so poll for the children instead: 4 processes whose parent is the launcher.
+    children=()
+    for _ in $(seq 1 200); do
+      mapfile -t children < <(ps -o pid= --ppid "$launcher" | tr -d ' ')
+      [[ ${#children[@]} -ge 4 ]] && break
+      sleep 0.05
+    done
+    [[ ${#children[@]} -ge 4 ]] || fail "the launcher did not start 4 processes: ${children[*]}"
+    started+=("${children[@]}")
+    sleep 1.5  # let the run reach its loop (a stop at start-up is the easier case)
+    kill -INT "$launcher"
+    rc=0
+    wait "$launcher" || rc=$?
+    [[ $rc -eq 130 ]] || { cat "$tmp/run.out"; fail "launcher exit $rc, expected 130"; }
+    for pid in "${children[@]}"; do
+      if kill -0 "$pid" 2> /dev/null; then fail "child $pid still running after the launcher exited"; fi
+    done
+    shm_after=$(ls /dev/shm | sort)
+    [[ "$shm_before" == "$shm_after" ]] || fail "shared-memory segments left: $(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')"
+    log "SIGINT: launcher exit 130, ${#children[@]} children gone, /dev/shm as before"
+    ;;
+  *)
+    fail "unknown case"
+    ;;
+esac
