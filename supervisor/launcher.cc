@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/dds_participant.h"
 #include "common/stop_signal.h"
 #include "supervisor/scenario_loader.h"
 

@@ -22,6 +22,10 @@ armloop_test(dds_types_test SOURCES idl/dds_types_test.cc DEPS armloop::dds_type
 armloop_test(proto_types_test SOURCES idl/proto_types_test.cc DEPS armloop::proto_types
              LABELS unit)
 armloop_test(cli_test SOURCES common/cli_test.cc DEPS armloop::cli LABELS unit)
+armloop_test(dds_topics_test SOURCES common/dds_topics_test.cc DEPS armloop::dds_runtime
+             LABELS unit)
+armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
+             DEPS armloop::plant_node LABELS unit)
 
 armloop_test(scenario_loader_test SOURCES supervisor/scenario_loader_test.cc
              DEPS armloop::supervisor_io LABELS unit)
@@ -97,6 +101,8 @@ add_test(NAME distributed_freerun COMMAND ${distributed_test} freerun 70)
 add_test(NAME distributed_missing_controller COMMAND ${distributed_test} missing_controller 71)
 add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72 73)
 add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
+add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
+set_tests_properties(distributed_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 set_tests_properties(distributed_freerun distributed_missing_controller distributed_two_domains
                      PROPERTIES LABELS "distributed" TIMEOUT 120)
 # It compares /dev/shm before and after: nothing else may run meanwhile.

@@ -10,6 +10,7 @@
 #   two_domains DOMAIN_A DOMAIN_B  two runs at once on different domains do not interfere
 #   sigint DOMAIN                Ctrl-C to the launcher stops every child: no orphan, no
 #                                shared-memory segment left behind
+#   cli                          --help, --version and bad flags or files of every binary
 set -euo pipefail
 build=$1
 src=$2
@@ -150,6 +151,33 @@ case $case_name in
     shm_after=$(ls /dev/shm | sort)
     [[ "$shm_before" == "$shm_after" ]] || fail "shared-memory segments left: $(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')"
     log "SIGINT: launcher exit 130, ${#children[@]} children gone, /dev/shm as before"
+    ;;
+  cli)
+    expect_exit() {  # expect_exit CODE PATTERN CMD...: exit code, and PATTERN in its output
+      local code=$1 pattern=$2
+      shift 2
+      local rc=0
+      "$@" > "$tmp/out.txt" 2>&1 || rc=$?
+      [[ $rc -eq $code ]] || fail "$*: exit $rc, expected $code: $(head -3 "$tmp/out.txt")"
+      grep -q -- "$pattern" "$tmp/out.txt" || fail "$*: output lacks '$pattern': $(head -3 "$tmp/out.txt")"
+    }
+    for b in "$plant" "$controller" "$supervisor"; do
+      expect_exit 0 "--domain" "$b" --help
+      expect_exit 0 "[0-9]" "$b" --version
+    done
+    expect_exit 2 "nope" "$plant" --nope
+    expect_exit 2 "nope" "$controller" --joint 1 --nope
+    expect_exit 2 "nope" "$supervisor" "$scen/payload.textproto" --nope
+    expect_exit 2 "joint" "$controller"                    # --joint is required
+    expect_exit 2 "joint" "$controller" --joint 17
+    expect_exit 2 "SCENARIO" "$supervisor" /no/such/file.textproto
+    expect_exit 2 "mode" "$supervisor" "$scen/payload.textproto" --mode sometimes
+    printf 'name: "bad"\nduration_s: -1\n' > "$tmp/bad.textproto"
+    expect_exit 2 "bad.textproto:2" "$supervisor" "$tmp/bad.textproto"
+    expect_exit 2 "bad.textproto:2" "$armloop" run "$tmp/bad.textproto"
+    expect_exit 2 "unknown profile" "$armloop" run "$scen/payload.textproto" --profile nope
+    expect_exit 2 "domain" "$armloop" run "$scen/payload.textproto" --domain 999
+    log "help, version and bad input of armloop-plant, armloop-controller, armloop-supervisor, armloop run"
     ;;
   *)
     fail "unknown case"
