@@ -24,3 +24,11 @@ armloop_library(plant_node
 armloop_executable(armloop-plant
   SOURCES plant_main.cc
   DEPS plant_node armloop::cli armloop::dds_runtime spdlog::spdlog)
+
+# Benchmark of the dynamics against Orocos KDL (scripts/bench). Not installed.
+find_package(benchmark REQUIRED)
+find_package(orocos_kdl REQUIRED)
+add_executable(armloop-bench-dynamics dynamics_benchmark.cc)
+target_link_libraries(armloop-bench-dynamics PRIVATE plant_core benchmark::benchmark
+                      ${orocos_kdl_LIBRARIES})
+armloop_warnings(armloop-bench-dynamics)

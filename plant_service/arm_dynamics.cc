@@ -65,8 +65,12 @@ ArmDynamics::Absolute ArmDynamics::absolute(const JointVector& q, const JointVec
   a.sin_theta = theta.array().sin();
   a.theta_dot = cumulative_sum(qdot);
   a.mu.resize(n_);
-  double acc = payload_kg;
-  for (int j = n_ - 1; j >= 0; --j) a.mu[j] = (acc += masses_[j]);
+  // μ_j = Σ_{k >= j} m_k, the payload counted on its link (and so on every link before it).
+  const int payload_at = params_.payload_index();
+  double acc = 0.0;
+  for (int j = n_ - 1; j >= 0; --j) {
+    a.mu[j] = (acc += j == payload_at ? masses_[j] + payload_kg : masses_[j]);
+  }
   return a;
 }
 

@@ -46,6 +46,10 @@ void ArmParams::validate() const {
   }
   if (!std::isfinite(gravity) || gravity < 0.0) reject("gravity", "finite and >= 0 m/s²", gravity);
   if (!std::isfinite(dt) || dt <= 0.0) reject("dt", "finite and > 0 s", dt);
+  if (payload_link < 0 || payload_link > static_cast<int>(n)) {
+    reject("payload_link", "0 (the last link) or 1.." + std::to_string(n),
+           static_cast<double>(payload_link));
+  }
 }
 
 }  // namespace armloop::plant

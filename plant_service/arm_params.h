@@ -4,8 +4,9 @@
 // Conventions (docs/architecture.md, "Plant conventions"):
 //   - q_1 is measured from the horizontal x axis, counter-clockwise positive; q_i (i > 1) is the
 //     angle of link i relative to link i-1. Gravity acts along -y, in the arm's plane.
-//   - The payload is an extra point mass at the distal end of the last link (the paper's "point
-//     mass of the second link" goes from m2 = 8 kg to m2 + payload = 16 kg).
+//   - The payload is an extra point mass at the distal end of link `payload_link` (default the
+//     last: the paper's "point mass of the second link" goes from m2 = 8 kg to m2 + payload =
+//     16 kg).
 #pragma once
 
 #include <vector>
@@ -18,12 +19,15 @@ struct ArmParams {
   std::vector<double> viscous_friction{};      // b_i [N·m·s/rad] per joint; empty = none (§II)
   double gravity = 9.81;                       // g [m/s²], along -y in the plane of motion
   double dt = 0.002;                           // integration step [s]; RK4 at 0.002 s, section V
+  int payload_link = 0;                        // 1..n: the link carrying the payload; 0 = last
 
   int joint_count() const { return static_cast<int>(link_lengths.size()); }
+  // 0-based index of the link carrying the payload.
+  int payload_index() const { return payload_link == 0 ? joint_count() - 1 : payload_link - 1; }
 
   // Throws ConfigError naming the first bad value: 1..kMaxJoints links, lengths and masses finite
   // and > 0, as many masses (and frictions, when given) as links, frictions finite and >= 0,
-  // gravity finite and >= 0, dt finite and > 0.
+  // gravity finite and >= 0, dt finite and > 0, payload_link within 0..n.
   void validate() const;
 };
 

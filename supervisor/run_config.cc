@@ -105,6 +105,13 @@ RunConfig resolve_scenario(const pb::Scenario& s, const std::string& base_dir,
             "at most " + std::to_string(kMaxJoints) + " links, got " +
                 std::to_string(arm.links_size()));
   }
+  if (arm.payload_link() != 0) {
+    r.check(arm.payload_link() <= static_cast<unsigned>(cfg.arm.joint_count()), arm, "payload_link",
+            "arm.payload_link",
+            "must be 0 (the last link) or 1.." + std::to_string(cfg.arm.joint_count()) + ", got " +
+                std::to_string(arm.payload_link()));
+    cfg.arm.payload_link = static_cast<int>(arm.payload_link());
+  }
   if (arm.has_gravity()) {
     r.check(std::isfinite(arm.gravity()) && arm.gravity() >= 0.0, arm, "gravity", "arm.gravity",
             "must be >= 0 m/s², got " + Resolver::num(arm.gravity()));
@@ -207,10 +214,13 @@ RunConfig resolve_scenario(const pb::Scenario& s, const std::string& base_dir,
                    [](const EventSpec& a, const EventSpec& b) { return a.step < b.step; });
 
   // --- controllers -------------------------------------------------------------------------
+  // Default nominal inertia of joint i (what the gains' triple pole is designed on): the paper's
+  // (10, 2) kg·m² for its arm; for any other arm the diagonal M_ii(q_d(0)), the inertia joint i
+  // feels at the start pose with the other joints held.
   const plant::ArmDynamics nominal(cfg.arm);
-  const JointMatrix m0 = nominal.mass_matrix(JointVector::Zero(n), 0.0);
+  const JointMatrix m_start = nominal.mass_matrix(q_d0, 0.0);
   const auto default_inertia = [&](int joint) {
-    return paper_arm ? controller::kPaperNominalInertia[joint] : m0(joint, joint);
+    return paper_arm ? controller::kPaperNominalInertia[joint] : m_start(joint, joint);
   };
   std::vector<const pb::JointController*> per_joint(static_cast<std::size_t>(n), nullptr);
   std::vector<int> index_of(static_cast<std::size_t>(n), -1);

@@ -14,6 +14,10 @@ armloop_test(arm_params_test SOURCES plant_service/arm_params_test.cc
              DEPS armloop::plant_core LABELS unit)
 armloop_test(arm_dynamics_test SOURCES plant_service/arm_dynamics_test.cc
              DEPS armloop::plant_core LABELS unit)
+# Cross-check of the closed-form dynamics against Orocos KDL (Debian's liborocos-kdl-dev).
+find_package(orocos_kdl REQUIRED)
+armloop_test(arm_dynamics_kdl_test SOURCES plant_service/arm_dynamics_kdl_test.cc
+             DEPS armloop::plant_core ${orocos_kdl_LIBRARIES} LABELS unit)
 armloop_test(plant_test SOURCES plant_service/plant_test.cc DEPS armloop::plant_core LABELS unit)
 armloop_test(torque_csv_test SOURCES plant_service/torque_csv_test.cc
              DEPS armloop::plant_replay LABELS unit)
@@ -89,8 +93,9 @@ set(identity_mismatch mismatch mismatch-normalized mismatch-computed_torque)
 set(identity_payload payload payload-normalized payload-fixed_pid payload-computed_torque)
 set(identity_generalization generalization generalization-normalized)
 set(identity_noisy noisy noisy-normalized noisy-computed_torque)
+set(identity_nlink arm3-payload-normalized arm3-payload-fixed_pid arm6-payload-fixed_pid)
 set(domain 60)
-foreach(family nominal mismatch payload generalization noisy)
+foreach(family nominal mismatch payload generalization noisy nlink)
   add_test(NAME distributed_lockstep_identity_${family}
            COMMAND ${distributed_test} identity ${domain} ${identity_${family}})
   set_tests_properties(distributed_lockstep_identity_${family} PROPERTIES LABELS "distributed"
@@ -99,11 +104,14 @@ foreach(family nominal mismatch payload generalization noisy)
 endforeach()
 add_test(NAME distributed_freerun COMMAND ${distributed_test} freerun 70)
 add_test(NAME distributed_missing_controller COMMAND ${distributed_test} missing_controller 71)
+add_test(NAME distributed_missing_controller_6_links
+         COMMAND ${distributed_test} missing_controller 75 arm6-payload-fixed_pid 4)
 add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72 73)
 add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
 add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
 set_tests_properties(distributed_cli PROPERTIES LABELS "tool" TIMEOUT 60)
-set_tests_properties(distributed_freerun distributed_missing_controller distributed_two_domains
+set_tests_properties(distributed_freerun distributed_missing_controller
+                     distributed_missing_controller_6_links distributed_two_domains
                      PROPERTIES LABELS "distributed" TIMEOUT 120)
 # It compares /dev/shm before and after: nothing else may run meanwhile.
 set_tests_properties(distributed_sigint PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "common/errors.h"
 
@@ -46,6 +47,58 @@ TEST(PlantTest, EnergyIsConservedWithoutTorque) {
               max_rate);
   EXPECT_GT(max_rate, 3.0);  // the arm really moved
   EXPECT_LE(max_drift, 1e-6);
+}
+
+// The same for the 3- and 6-link arms of the shipped n-link scenarios (with a payload on the tool
+// and, for 6 links, on an inner link): a chaotic multi-link pendulum for 10 s, released from rest
+// with joint 1 at -0.8 rad and every other joint at `release_rad`. The bound is the same 1e-6 J;
+// the figure is printed. With the payload on link 3 the light distal links whip (to 46 rad/s) and
+// RK4's own error at dt = 2 ms reaches 1e-5 J; there the test asserts what tells a dynamics bug
+// from integration error: the drift falls with dt like RK4's (÷16 per halving, ≥ 10 required),
+// below 1e-6 J at dt = 0.5 ms.
+double energy_drift(const ArmParams& p, double payload_kg, double release_rad) {
+  const int n = p.joint_count();
+  JointVector q0(n);
+  for (int i = 0; i < n; ++i) q0[i] = i == 0 ? -0.8 : release_rad;
+  Plant plant(p, q0, JointVector::Zero(n), payload_kg);
+  const double e0 = plant.dynamics().energy(plant.state().q, plant.state().qdot, payload_kg);
+  double max_drift = 0.0, max_rate = 0.0;
+  const auto steps = static_cast<int>(std::lround(10.0 / p.dt));
+  for (int k = 0; k < steps; ++k) {
+    plant.step(JointVector::Zero(n));
+    const double e = plant.dynamics().energy(plant.state().q, plant.state().qdot, payload_kg);
+    max_drift = std::max(max_drift, std::abs(e - e0));
+    max_rate = std::max(max_rate, plant.state().qdot.cwiseAbs().maxCoeff());
+  }
+  std::printf(
+      "n = %d, dt = %g s: energy drift over 10 s: %.3e J (E0 = %.3f J, max |q̇| = %.2f "
+      "rad/s)\n",
+      n, p.dt, max_drift, e0, max_rate);
+  EXPECT_GT(max_rate, 3.0);
+  return max_drift;
+}
+
+ArmParams links(std::vector<double> lengths, std::vector<double> masses) {
+  ArmParams p;
+  p.link_lengths = std::move(lengths);
+  p.link_masses = std::move(masses);
+  return p;
+}
+
+TEST(PlantTest, EnergyIsConservedForThreeLinks) {
+  EXPECT_LE(energy_drift(links({0.5, 0.4, 0.3}, {10, 6, 3}), 2.0, 0.4), 1e-6);
+}
+
+TEST(PlantTest, EnergyIsConservedForSixLinks) {
+  ArmParams p = links({0.40, 0.35, 0.30, 0.25, 0.20, 0.15}, {10, 8, 6, 4, 2, 1});
+  EXPECT_LE(energy_drift(p, 2.0, 0.1), 1e-6);
+  p.payload_link = 3;
+  p.dt = 0.001;
+  const double coarse = energy_drift(p, 2.0, 0.1);
+  p.dt = 0.0005;
+  const double fine = energy_drift(p, 2.0, 0.1);
+  EXPECT_LE(fine, 1e-6);
+  EXPECT_GE(coarse / fine, 10.0);
 }
 
 TEST(PlantTest, Rk4IsFourthOrder) {

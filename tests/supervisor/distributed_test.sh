@@ -5,8 +5,8 @@
 # Cases:
 #   identity DOMAIN SCENARIO...  lockstep records (and weight checkpoints) bit-identical to in-process
 #   freerun DOMAIN               a 5 s free run completes and reports its loop statistics
-#   missing_controller DOMAIN    a controller that never starts: the supervisor fails, naming it,
-#                                within a bounded time
+#   missing_controller DOMAIN [SCENARIO JOINT]  the controller of JOINT never starts: the
+#                                supervisor fails within a bounded time, naming it and only it
 #   two_domains DOMAIN_A DOMAIN_B  two runs at once on different domains do not interfere
 #   sigint DOMAIN                Ctrl-C to the launcher stops every child: no orphan, no
 #                                shared-memory segment left behind
@@ -84,23 +84,36 @@ case $case_name in
     ;;
   missing_controller)
     domain=$1
+    scenario=${2:-payload}
+    missing=${3:-2}
+    joints=$(grep -c "links {" "$scen/$scenario.textproto" || true)
+    [[ $joints -gt 0 ]] || joints=2
     common=(--domain "$domain")
-    "$supervisor" "$scen/payload.textproto" --out "$tmp/run" --no-figures --ready-timeout-s 3 \
+    "$supervisor" "$scen/$scenario.textproto" --out "$tmp/run" --no-figures --ready-timeout-s 3 \
       "${common[@]}" > "$tmp/sup.out" 2> "$tmp/sup.err" &
     sup=$!
     started+=("$sup")
     "$plant" "${common[@]}" --ready-timeout-s 3 > "$tmp/plant.out" 2>&1 &
     started+=($!)
-    "$controller" --joint 1 "${common[@]}" --ready-timeout-s 3 --idle-timeout-s 3 > "$tmp/c1.out" 2>&1 &
-    started+=($!)
+    for j in $(seq 1 "$joints"); do
+      [[ $j -eq $missing ]] && continue
+      "$controller" --joint "$j" "${common[@]}" --ready-timeout-s 3 --idle-timeout-s 3 \
+        > "$tmp/c$j.out" 2>&1 &
+      started+=($!)
+    done
     start=$SECONDS
     rc=0
     wait "$sup" || rc=$?
     elapsed=$((SECONDS - start))
     [[ $rc -eq 1 ]] || fail "supervisor exit $rc, expected 1"
-    grep -q "controller-2" "$tmp/sup.err" || fail "message does not name controller-2: $(cat "$tmp/sup.err")"
+    grep -q "controller-$missing (never seen)" "$tmp/sup.err" \
+      || fail "message does not name controller-$missing: $(cat "$tmp/sup.err")"
+    for j in $(seq 1 "$joints"); do
+      [[ $j -eq $missing ]] && continue
+      if grep -q "controller-$j (" "$tmp/sup.err"; then fail "controller-$j named, but it was there"; fi
+    done
     [[ $elapsed -le 15 ]] || fail "took $elapsed s"
-    log "supervisor failed after $elapsed s: $(head -1 "$tmp/sup.err")"
+    log "$scenario: supervisor failed after $elapsed s: $(head -1 "$tmp/sup.err")"
     ;;
   two_domains)
     a=$1

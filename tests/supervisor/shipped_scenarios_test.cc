@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
@@ -17,11 +18,27 @@ namespace {
 
 struct Expected {
   const char* scenario;
-  double rms[2];                  // rms_error per joint [rad]
-  double max_after_transient[2];  // max_abs_error_after_transient per joint [rad]
+  std::vector<double> rms;                  // rms_error per joint [rad]
+  std::vector<double> max_after_transient;  // max_abs_error_after_transient per joint [rad]
 };
 
-constexpr Expected kExpected[] = {
+const Expected kExpected[] = {
+    {"arm3-payload-fixed_pid",
+     {0.006758116149854486, 0.012569042303783782, 0.027381725023955573},
+     {0.010063895694437552, 0.01652670442978993, 0.06340565699613265}},
+    {"arm3-payload-normalized",
+     {0.005640534576490175, 0.010928199209845476, 0.02045005627550932},
+     {0.011707444413338819, 0.020184487824101205, 0.0334396009252913}},
+    {"arm6-payload-fixed_pid",
+     {0.03833592134004403, 0.05284956474467721, 0.06871163390010428, 0.1088948456921568,
+      0.20670275367533683, 0.4502575083545974},
+     {0.09385370356684652, 0.1386863760056697, 0.1794401802505195, 0.2634816615134672,
+      0.45006552283618106, 1.2419538188754038}},
+    {"arm6-payload-normalized",
+     {0.050716674740783764, 0.11055220035803982, 0.2663109977776881, 0.2731256740672117,
+      0.6757401128505759, 0.8380982756989112},
+     {0.17426438053085014, 0.42213601392198263, 0.8843296638992455, 1.1034497239767542,
+      1.9557581051766204, 1.9390169486842097}},
     {"generalization-computed_torque",
      {4.9929480989538945e-05, 0.00011247802439970817},
      {9.5458555634087006e-05, 0.0002090811902443479}},
@@ -114,7 +131,8 @@ TEST_P(ShippedScenarioTest, MetricsMatchTheReviewedValues) {
   options.true_sensitivity = false;  // analysis only: no effect on the loop
   run_inprocess(cfg, controllers, record, options);
   const RunMetrics m = compute_metrics(cfg, record);
-  for (int i = 0; i < 2; ++i) {
+  ASSERT_EQ(m.joints.size(), e.rms.size());
+  for (std::size_t i = 0; i < e.rms.size(); ++i) {
     EXPECT_NEAR(m.joints[i].rms_error, e.rms[i], kRelTol * e.rms[i]) << "joint " << i + 1;
     EXPECT_NEAR(m.joints[i].max_abs_error_after_transient, e.max_after_transient[i],
                 kRelTol * e.max_after_transient[i])
