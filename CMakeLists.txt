@@ -25,6 +25,7 @@ find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenSSL REQUIRED)
+find_package(Threads REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 add_subdirectory(common)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <random>
 
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
@@ -82,6 +83,8 @@ class ControllerRun {
                                    dds::durable_writer_qos());
     status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
                                dds::status_reader_qos());
+    std::random_device rd;
+    command_.controller_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
     arm_.q = JointVector::Zero(cfg_.joint_count());
     arm_.qdot = JointVector::Zero(cfg_.joint_count());
   }

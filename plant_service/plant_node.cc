@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "common/dds_participant.h"
@@ -78,6 +79,8 @@ class PlantRun {
                               dds::event_reader_qos());
     stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                               dds::loop_writer_qos());
+    std::random_device rd;
+    state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
     centralized_ = static_cast<int>(std::count_if(
         cfg_.controllers.begin(), cfg_.controllers.end(),
         [](const auto& c) { return c.kind == supervisor::ControllerSpec::Kind::kComputedTorque; }));

@@ -11,20 +11,22 @@ armloop_library(supervisor_core
 # Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
 armloop_library(supervisor_io
   SOURCES scenario_loader.cc run_writer.cc weights_io.cc controller_setup.cc run_report.cc
+          record_diff.cc sweep.cc
   HEADERS scenario_loader.h run_writer.h weights_io.h controller_setup.h run_report.h
+          record_diff.h sweep.h
   PUBLIC_DEPS supervisor_core
-  PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog)
+  PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog Threads::Threads)
 target_compile_definitions(supervisor_io PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 
 armloop_executable(armloop
-  SOURCES armloop_main.cc launcher.cc
+  SOURCES armloop_main.cc launcher.cc monitor.cc
   DEPS supervisor_io supervisor_core armloop::cli armloop::dds_runtime spdlog::spdlog)
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
-install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
+install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
 
 # The scenario channel shared by the DDS services (plant, controllers, supervisor).
 armloop_library(supervisor_dds

@@ -2,6 +2,9 @@
 //   armloop run SCENARIO [--mode lockstep|freerun|inprocess] [--out DIR] [--domain ID]
 //               [--profile NAME]                          run a scenario, write the run directory
 //   armloop compare RUN...                                 metrics of several runs side by side
+//   armloop diff RUN_A RUN_B                               identical records, or the first
+//   difference armloop sweep SPEC                                     a grid of in-process runs on
+//   all cores
 // Exit codes: 0 done, 1 the run failed, 2 bad flags or a bad scenario file (nothing was run).
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
@@ -25,9 +28,12 @@
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/launcher.h"
 #include "supervisor/metrics.h"
+#include "supervisor/monitor.h"
+#include "supervisor/record_diff.h"
 #include "supervisor/run_report.h"
 #include "supervisor/run_writer.h"
 #include "supervisor/scenario_loader.h"
+#include "supervisor/sweep.h"
 
 namespace {
 
@@ -180,6 +186,38 @@ int compare_command(const std::vector<std::string>& runs, const std::string& plo
   return cli::kExitOk;
 }
 
+// armloop diff A B: 0 identical records, 1 they differ, 2 a run directory cannot be read.
+int diff_command(const std::string& a, const std::string& b) {
+  supervisor::RecordDiff d;
+  try {
+    d = supervisor::diff_records(a + "/record.csv", b + "/record.csv");
+  } catch (const InputError& e) {
+    std::cerr << "armloop diff: " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+  if (d.identical) {
+    std::printf("identical: %llu steps, byte for byte\n",
+                static_cast<unsigned long long>(d.rows_a));
+  } else {
+    if (!d.same_columns) std::printf("the columns differ (record.csv headers)\n");
+    if (d.rows_a != d.rows_b) {
+      std::printf("steps: %llu vs %llu\n", static_cast<unsigned long long>(d.rows_a),
+                  static_cast<unsigned long long>(d.rows_b));
+    }
+    if (!d.column.empty()) {
+      std::printf("first difference at step %lld, column %s: %s vs %s\n",
+                  static_cast<long long>(d.first_row), d.column.c_str(), d.value_a.c_str(),
+                  d.value_b.c_str());
+    }
+    std::printf("%llu of %llu common steps differ\n",
+                static_cast<unsigned long long>(d.differing_rows),
+                static_cast<unsigned long long>(std::min(d.rows_a, d.rows_b)));
+  }
+  std::printf("\n");
+  if (compare_command({a, b}, "") != cli::kExitOk) return cli::kExitUsage;
+  return d.identical ? cli::kExitOk : cli::kExitFailure;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -222,8 +260,60 @@ int main(int argc, char** argv) {
   compare->add_option("RUN", runs, "Run directories")->required();
   compare->add_option("--plot", plot, "Write an overlay plot of the tracking errors here");
 
+  auto* diff = app.add_subcommand(
+      "diff", "Compare two run directories: identical records, or where they first differ");
+  std::string diff_a, diff_b;
+  diff->add_option("RUN_A", diff_a, "Run directory")->required()->check(CLI::ExistingDirectory);
+  diff->add_option("RUN_B", diff_b, "Run directory")->required()->check(CLI::ExistingDirectory);
+
+  auto* sweep = app.add_subcommand(
+      "sweep", "Run a grid of in-process scenarios on all cores; write sweep.csv and sweep.png");
+  std::string sweep_spec, sweep_out;
+  int sweep_workers = 0;
+  sweep->add_option("SPEC", sweep_spec, "Sweep file (protobuf text format, idl/sweep.proto)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--out", sweep_out, "Output directory (default runs/sweep-<name>)");
+  sweep->add_option("--workers", sweep_workers, "Worker threads (default: every core)")
+      ->check(CLI::NonNegativeNumber);
+
+  supervisor::MonitorOptions mon;
+  std::string echo_topic;
+  auto* echo = app.add_subcommand("echo", "Print the samples of one topic of a running bench");
+  echo->add_option("TOPIC", echo_topic,
+                   "plant_state, joint_state, joint_command, diagnostics, status, events, "
+                   "loop_statistics, scenario, checkpoint")
+      ->required();
+  echo->add_option("--joint", mon.joint, "Only this joint (keyed topics)")
+      ->check(CLI::Range(1, 16));
+  echo->add_option("--count", mon.count, "Stop after this many samples (exit 1 if fewer came)")
+      ->check(CLI::PositiveNumber);
+  echo->add_option("--duration-s", mon.duration_s, "Stop after this long")
+      ->check(CLI::PositiveNumber);
+  auto* top = app.add_subcommand("top", "Live view of a running bench (reads only)");
+  top->add_flag("--once", mon.once, "Print one snapshot and exit");
+  top->add_option("--duration-s", mon.duration_s, "--once: observe this long (default 1.5 s)")
+      ->check(CLI::PositiveNumber);
+  for (auto* sub : {echo, top}) {
+    sub->add_option("--domain", mon.domain, "DDS domain id")
+        ->check(CLI::Range(0, 232))
+        ->capture_default_str();
+    sub->add_option("--profile", mon.profile, "DDS transport profile")->capture_default_str();
+  }
+
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
+  if (*echo || *top) {
+    install_stop_handlers();
+    try {
+      return *echo ? supervisor::echo_command(echo_topic, mon) : supervisor::top_command(mon);
+    } catch (const ConfigError& e) {
+      std::cerr << "armloop " << (*echo ? "echo" : "top") << ": " << e.what() << "\n";
+      return cli::kExitUsage;
+    }
+  }
+  if (*diff) return diff_command(diff_a, diff_b);
+  if (*sweep) return supervisor::sweep_command(sweep_spec, sweep_out, sweep_workers);
   if (*run && mode != "inprocess") {
     install_stop_handlers();
     supervisor::LaunchOptions o;

@@ -67,7 +67,8 @@ RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> se
 }
 
 RunConfig parse_scenario(const std::string& text, const std::string& path,
-                         std::optional<std::uint64_t> seed) {
+                         std::optional<std::uint64_t> seed,
+                         const std::function<void(scenario::Scenario&)>& edit) {
   scenario::Scenario proto;
   TextFormat::ParseInfoTree tree;
   CollectFirstError errors;
@@ -79,6 +80,7 @@ RunConfig parse_scenario(const std::string& text, const std::string& path,
   }
 
   if (seed) proto.set_seed(*seed);
+  if (edit) edit(proto);
 
   std::map<const Message*, const TextFormat::ParseInfoTree*> trees;
   index_trees(proto, &tree, trees);

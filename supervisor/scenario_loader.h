@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -16,8 +17,10 @@ namespace armloop::supervisor {
 RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
 // The same from the file's text (as the supervisor ships it over DDS); `path` is where it was read
 // from: it names the file in messages and anchors relative weight paths.
+// `edit`, when given, changes the parsed scenario before it is resolved (a sweep's grid point).
 RunConfig parse_scenario(const std::string& text, const std::string& path,
-                         std::optional<std::uint64_t> seed = std::nullopt);
+                         std::optional<std::uint64_t> seed = std::nullopt,
+                         const std::function<void(scenario::Scenario&)>& edit = nullptr);
 // The file's text; throws ConfigError naming it.
 std::string read_scenario_text(const std::string& path);
 

@@ -109,6 +109,12 @@ add_test(NAME distributed_missing_controller_6_links
 add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72 73)
 add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
 add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
+add_test(NAME distributed_monitor COMMAND ${distributed_test} monitor 76)
+set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120)
+add_test(NAME tools_diff_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/tools_test.sh
+                 $<TARGET_FILE:armloop> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_diff_sweep PROPERTIES LABELS "tool" TIMEOUT 120)
 set_tests_properties(distributed_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 set_tests_properties(distributed_freerun distributed_missing_controller
                      distributed_missing_controller_6_links distributed_two_domains

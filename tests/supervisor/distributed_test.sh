@@ -11,6 +11,7 @@
 #   sigint DOMAIN                Ctrl-C to the launcher stops every child: no orphan, no
 #                                shared-memory segment left behind
 #   cli                          --help, --version and bad flags or files of every binary
+#   monitor DOMAIN               armloop top --once and armloop echo against a running bench
 set -euo pipefail
 build=$1
 src=$2
@@ -21,6 +22,7 @@ supervisor="$build/supervisor/armloop-supervisor"
 plant="$build/plant_service/armloop-plant"
 controller="$build/controller_service/armloop-controller"
 scen="$src/supervisor/scenarios"
+py_=/usr/bin/python3
 tmp=$(mktemp -d)
 started=()
 cleanup() {
@@ -164,6 +166,31 @@ case $case_name in
     shm_after=$(ls /dev/shm | sort)
     [[ "$shm_before" == "$shm_after" ]] || fail "shared-memory segments left: $(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')"
     log "SIGINT: launcher exit 130, ${#children[@]} children gone, /dev/shm as before"
+    ;;
+  monitor)
+    domain=$1
+    "$armloop" run --mode freerun --domain "$domain" "$src/tests/supervisor/data/freerun-5s.textproto" \
+      --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 &
+    launcher=$!
+    started+=("$launcher")
+    # The run is under way once the plant's first 1 s window of loop statistics is out.
+    "$armloop" echo loop_statistics --domain "$domain" --count 1 --duration-s 30 > "$tmp/stats.txt" \
+      || fail "no loop statistics within 30 s"
+    "$armloop" top --once --domain "$domain" > "$tmp/top.txt" || fail "top --once failed"
+    "$armloop" echo joint_command --joint 2 --count 5 --domain "$domain" > "$tmp/echo.txt" \
+      || fail "echo: fewer than 5 commands of joint 2"
+    wait "$launcher" || { cat "$tmp/fr.out"; fail "the run failed while watched"; }
+    for p in plant controller-1 controller-2 supervisor; do
+      grep -q "^$p " "$tmp/top.txt" || fail "top does not show $p: $(cat "$tmp/top.txt")"
+    done
+    rate=$(awk '$1 == "armloop/plant_state" { print $2 }' "$tmp/top.txt")
+    [[ $("$py_" -c "print($rate > 100)") == True ]] || fail "plant_state rate $rate/s (500 expected)"
+    grep -q "^ *2 " "$tmp/top.txt" || fail "top has no row for joint 2"
+    [[ $(wc -l < "$tmp/echo.txt") -eq 5 ]] || fail "echo printed $(wc -l < "$tmp/echo.txt") lines"
+    [[ $(grep -c "^joint 2 " "$tmp/echo.txt") -eq 5 ]] || fail "echo --joint 2 printed another joint"
+    grep -q '"complete": true' "$tmp/fr/summary.json" || fail "watching lost samples of the run"
+    log "top --once: plant_state at $rate/s; echo: 5 commands of joint 2; run complete"
+    sed 's/^/    /' "$tmp/top.txt"
     ;;
   cli)
     expect_exit() {  # expect_exit CODE PATTERN CMD...: exit code, and PATTERN in its output

@@ -1,0 +1,381 @@
+#include "supervisor/monitor.h"
+
+#include <unistd.h>
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "common/dds_topics.h"
+#include "common/errors.h"
+#include "common/stop_signal.h"
+#include "idl/armloopPubSubTypes.h"
+#include "supervisor/loop_parts.h"
+#include "supervisor/scenario_loader.h"
+
+namespace armloop::supervisor {
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+// Never slows a writer down: best effort, newest samples kept.
+fdds::DataReaderQos watch_qos() {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1000;
+  return qos;
+}
+
+std::string hex(std::uint64_t id) {
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, id);
+  return buf;
+}
+
+template <std::size_t N>
+std::string array(const std::array<double, N>& a, int n) {
+  std::ostringstream out;
+  out << "[";
+  for (int i = 0; i < n; ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%.6g", i ? " " : "", a[static_cast<std::size_t>(i)]);
+    out << buf;
+  }
+  return out.str() + "]";
+}
+
+std::string event_kind(msg::EventKind k) {
+  switch (k) {
+    case msg::EVENT_PAYLOAD_MASS:
+      return "payload";
+    case msg::EVENT_RUN_START:
+      return "run_start";
+    case msg::EVENT_RUN_STOP:
+      return "run_stop";
+    case msg::EVENT_FAULT:
+      return "fault";
+    case msg::EVENT_NONE:
+      break;
+  }
+  return "none";
+}
+
+std::string format(const msg::PlantState& s) {
+  char head[160];
+  std::snprintf(head, sizeof head, "run %s step %u t %.3f payload %.3g hold 0x%x ",
+                hex(s.run_id()).c_str(), s.step(), s.time(), s.payload_mass(), s.safe_hold_mask());
+  const int n = s.joint_count();
+  return head + std::string("q ") + array(s.q(), n) + " qdot " + array(s.qdot(), n) + " q_true " +
+         array(s.q_true(), n) + " torque_prev " + array(s.torque_prev(), n);
+}
+std::string format(const msg::JointState& s) {
+  char b[160];
+  std::snprintf(b, sizeof b, "joint %u run %s step %u q %.9g qdot %.9g", s.joint(),
+                hex(s.run_id()).c_str(), s.step(), s.q(), s.qdot());
+  return b;
+}
+std::string format(const msg::JointCommand& c) {
+  char b[160];
+  std::snprintf(b, sizeof b, "joint %u run %s step %u torque %.9g controller %s", c.joint(),
+                hex(c.run_id()).c_str(), c.step(), c.torque(), hex(c.controller_run_id()).c_str());
+  return b;
+}
+std::string format(const msg::ControllerDiagnostics& d) {
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "joint %u run %s step %u q_hat_next %.9g e_m %.3g e_u %.3g K (%.6g, %.6g, %.6g) "
+                "adapt %d sens %.3g guards %" PRIu64,
+                d.joint(), hex(d.run_id()).c_str(), d.step(), d.q_hat_next(), d.model_error(),
+                d.command_error(), d.k1(), d.k2(), d.k3(), d.adaptation_active() ? 1 : 0,
+                d.model_sensitivity(), d.guard_events());
+  return b;
+}
+std::string format(const msg::ParticipantStatus& s) {
+  char b[480];
+  std::snprintf(b, sizeof b, "%s run %s %s host %s pid %u startup %.3f s step %u %s",
+                s.participant().c_str(), hex(s.run_id()).c_str(),
+                dds::state_name(s.state()).c_str(), s.host().c_str(), s.pid(), s.startup_s(),
+                s.step(), s.message().c_str());
+  return b;
+}
+std::string format(const msg::ScenarioEvent& e) {
+  char b[200];
+  std::snprintf(b, sizeof b, "event %" PRIu64 " run %s %s at step %u value %.6g joint %u",
+                e.event_id(), hex(e.run_id()).c_str(), event_kind(e.kind()).c_str(),
+                e.effective_step(), e.value(), e.joint());
+  return b;
+}
+std::string format(const msg::LoopStatistics& s) {
+  char b[400];
+  std::snprintf(b, sizeof b,
+                "%s run %s steps %u window %.3f s period %.1f +- %.1f us (max %.0f) latency p50 "
+                "%.0f p99 %.0f max %.0f us missed %u soft %u",
+                s.participant().c_str(), hex(s.run_id()).c_str(), s.steps(), s.window_s(),
+                s.period_mean_us(), s.period_stddev_us(), s.period_max_us(), s.latency_p50_us(),
+                s.latency_p99_us(), s.latency_max_us(), s.missed_deadlines(), s.soft_timeouts());
+  return b;
+}
+std::string format(const msg::RunScenario& s) {
+  return "run " + hex(s.run_id()) + " mode " + s.mode() + " from " + s.source_path() + " (" +
+         std::to_string(s.scenario_text().size()) + " bytes of scenario, " +
+         std::to_string(s.weights_text().size()) + " checkpoints)";
+}
+std::string format(const msg::JointCheckpoint& c) {
+  return "joint " + std::to_string(c.joint()) + " run " + hex(c.run_id()) + " step " +
+         std::to_string(c.step()) + " (" + std::to_string(c.checkpoint_text().size()) + " bytes)";
+}
+
+template <class T>
+int joint_of(const T&) {
+  return 0;
+}
+int joint_of(const msg::JointState& s) { return s.joint(); }
+int joint_of(const msg::JointCommand& s) { return s.joint(); }
+int joint_of(const msg::ControllerDiagnostics& s) { return s.joint(); }
+int joint_of(const msg::JointCheckpoint& s) { return s.joint(); }
+
+template <class PubSubType, class T>
+int echo(dds::Participant& p, const char* topic, const fdds::DataReaderQos& qos,
+         const MonitorOptions& o) {
+  fdds::DataReader* reader = p.reader(p.topic<PubSubType>(topic), qos);
+  const auto end = Clock::now() + std::chrono::duration<double>(o.duration_s);
+  long printed = 0;
+  T sample;
+  while (!stop_requested() && (o.duration_s <= 0 || Clock::now() < end)) {
+    reader->wait_for_unread_message({0, 100000000});
+    while (dds::take_valid(reader, sample)) {
+      if (o.joint != 0 && joint_of(sample) != o.joint) continue;
+      std::printf("%s\n", format(sample).c_str());
+      if (o.count > 0 && ++printed >= o.count) {
+        std::fflush(stdout);
+        return 0;
+      }
+    }
+    std::fflush(stdout);
+  }
+  return o.count > 0 ? 1 : 0;  // asked for a count and did not get it
+}
+
+}  // namespace
+
+int echo_command(const std::string& topic, const MonitorOptions& o) {
+  dds::Participant p(o.domain, o.profile, "armloop-echo");
+  const auto durable = dds::durable_reader_qos();
+  if (topic == "plant_state")
+    return echo<msg::PlantStatePubSubType, msg::PlantState>(p, dds::kPlantStateTopic, watch_qos(),
+                                                            o);
+  if (topic == "joint_state")
+    return echo<msg::JointStatePubSubType, msg::JointState>(p, dds::kJointStateTopic, watch_qos(),
+                                                            o);
+  if (topic == "joint_command")
+    return echo<msg::JointCommandPubSubType, msg::JointCommand>(p, dds::kCommandTopic, watch_qos(),
+                                                                o);
+  if (topic == "diagnostics")
+    return echo<msg::ControllerDiagnosticsPubSubType, msg::ControllerDiagnostics>(
+        p, dds::kDiagnosticsTopic, watch_qos(), o);
+  if (topic == "loop_statistics")
+    return echo<msg::LoopStatisticsPubSubType, msg::LoopStatistics>(p, dds::kLoopStatisticsTopic,
+                                                                    watch_qos(), o);
+  if (topic == "status")
+    return echo<msg::ParticipantStatusPubSubType, msg::ParticipantStatus>(
+        p, dds::kStatusTopic, dds::status_reader_qos(), o);
+  if (topic == "events")
+    return echo<msg::ScenarioEventPubSubType, msg::ScenarioEvent>(p, dds::kEventTopic,
+                                                                  dds::event_reader_qos(), o);
+  if (topic == "scenario")
+    return echo<msg::RunScenarioPubSubType, msg::RunScenario>(p, dds::kScenarioTopic, durable, o);
+  if (topic == "checkpoint")
+    return echo<msg::JointCheckpointPubSubType, msg::JointCheckpoint>(p, dds::kCheckpointTopic,
+                                                                      durable, o);
+  throw ConfigError("unknown topic '" + topic +
+                    "' (plant_state, joint_state, joint_command, diagnostics, status, events, "
+                    "loop_statistics, scenario, checkpoint)");
+}
+
+namespace {
+
+// Per topic: samples in the current window, and gaps in the step sequence (per joint).
+struct TopicWatch {
+  std::uint64_t window = 0, total = 0, gaps = 0;
+  std::map<int, std::uint64_t> last_step;
+  void add(int joint, std::uint64_t step) {
+    ++window;
+    ++total;
+    const auto it = last_step.find(joint);
+    if (it != last_step.end() && step > it->second + 1) gaps += step - it->second - 1;
+    last_step[joint] = step;
+  }
+};
+
+struct JointView {
+  double error = 0, torque = 0, k1 = 0, k2 = 0, k3 = 0;
+  bool adapt = false, have_state = false, have_command = false, have_diag = false;
+};
+
+}  // namespace
+
+int top_command(const MonitorOptions& o) {
+  dds::Participant p(o.domain, o.profile, "armloop-top");
+  auto* scenario_r =
+      p.reader(p.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic), dds::durable_reader_qos());
+  auto* status_r = p.reader(p.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
+                            dds::status_reader_qos());
+  auto* state_r = p.reader(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), watch_qos());
+  auto* command_r = p.reader(p.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), watch_qos());
+  auto* diag_r =
+      p.reader(p.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic), watch_qos());
+  auto* stats_r =
+      p.reader(p.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic), watch_qos());
+
+  std::optional<msg::RunScenario> scenario;
+  std::optional<RunConfig> cfg;
+  std::map<std::string, msg::ParticipantStatus> peers;
+  std::map<std::string, TopicWatch> topics;
+  std::map<int, JointView> joints;
+  std::optional<msg::LoopStatistics> stats;
+  std::uint32_t hold_mask = 0;
+  const bool tty = isatty(fileno(stdout)) != 0 && !o.once;
+  const double frame_s = o.once ? (o.duration_s > 0 ? o.duration_s : 1.5) : 1.0;
+  controller::ArmSignals arm;
+  JointVector q_d_next;
+
+  if (o.once) {
+    // A snapshot measures rates: start once the plant's state stream is matched (bounded).
+    dds::wait_until(
+        [&] {
+          fdds::SubscriptionMatchedStatus m;
+          state_r->get_subscription_matched_status(m);
+          return m.current_count > 0;
+        },
+        [] { return stop_requested(); }, std::chrono::seconds(3));
+  }
+  while (!stop_requested()) {
+    const auto frame_start = Clock::now();
+    for (auto& [name, t] : topics) t.window = 0;
+    while (Clock::now() - frame_start < std::chrono::duration<double>(frame_s) &&
+           !stop_requested()) {
+      state_r->wait_for_unread_message({0, 20000000});
+      msg::RunScenario sc;
+      while (dds::take_valid(scenario_r, sc)) {
+        scenario = sc;
+        try {
+          cfg = parse_scenario(
+              sc.scenario_text(), sc.source_path(),
+              sc.seed_override() ? std::optional<std::uint64_t>(sc.seed()) : std::nullopt);
+        } catch (const std::exception&) {
+          cfg.reset();  // shown without the error column
+        }
+      }
+      msg::ParticipantStatus st;
+      while (dds::take_valid(status_r, st)) peers[st.participant().to_string()] = st;
+      msg::PlantState ps;
+      while (dds::take_valid(state_r, ps)) {
+        topics[dds::kPlantStateTopic].add(0, ps.step());
+        hold_mask = ps.safe_hold_mask();
+        if (cfg && ps.run_id() == scenario->run_id() && ps.joint_count() == cfg->joint_count()) {
+          sample_reference(*cfg, ps.step(), arm, q_d_next);
+          for (int j = 0; j < cfg->joint_count(); ++j) {
+            joints[j + 1].error = ps.q_true()[static_cast<std::size_t>(j)] - arm.q_d[j];
+            joints[j + 1].have_state = true;
+          }
+        }
+      }
+      msg::JointCommand c;
+      while (dds::take_valid(command_r, c)) {
+        topics[dds::kCommandTopic].add(c.joint(), c.step());
+        joints[c.joint()].torque = c.torque();
+        joints[c.joint()].have_command = true;
+      }
+      msg::ControllerDiagnostics d;
+      while (dds::take_valid(diag_r, d)) {
+        topics[dds::kDiagnosticsTopic].add(d.joint(), d.step());
+        JointView& v = joints[d.joint()];
+        v.k1 = d.k1();
+        v.k2 = d.k2();
+        v.k3 = d.k3();
+        v.adapt = d.adaptation_active();
+        v.have_diag = true;
+      }
+      msg::LoopStatistics ls;
+      while (dds::take_valid(stats_r, ls)) {
+        topics[dds::kLoopStatisticsTopic].add(0, 0);
+        if (ls.participant() == "plant") stats = ls;
+      }
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - frame_start).count();
+    std::ostringstream out;
+    if (tty) out << "\x1b[H\x1b[2J";
+    out << "armloop top — domain " << o.domain;
+    if (scenario) {
+      out << " — run " << hex(scenario->run_id()) << " (" << (cfg ? cfg->name : "?") << ", "
+          << scenario->mode() << ", " << (cfg ? std::to_string(cfg->joint_count()) : "?")
+          << " joints)";
+    } else {
+      out << " — no scenario published";
+    }
+    out << "\n\n";
+    char line[640];
+    std::snprintf(line, sizeof line, "%-14s %-12s %8s %-9s %8s %9s  %s\n", "participant", "host",
+                  "pid", "state", "step", "startup", "message");
+    out << line;
+    for (const auto& [name, s] : peers) {
+      std::snprintf(line, sizeof line, "%-14s %-12s %8u %-9s %8u %7.2f s  %s\n", name.c_str(),
+                    s.host().c_str(), s.pid(), dds::state_name(s.state()).c_str(), s.step(),
+                    s.startup_s(), s.message().c_str());
+      out << line;
+    }
+    out << "\n";
+    std::snprintf(line, sizeof line, "%-26s %12s %10s %8s\n", "topic", "rate [1/s]", "samples",
+                  "gaps");
+    out << line;
+    for (const char* t : {dds::kPlantStateTopic, dds::kCommandTopic, dds::kDiagnosticsTopic,
+                          dds::kLoopStatisticsTopic}) {
+      const TopicWatch& w = topics[t];
+      std::snprintf(line, sizeof line, "%-26s %12.1f %10llu %8llu\n", t,
+                    static_cast<double>(w.window) / elapsed,
+                    static_cast<unsigned long long>(w.total),
+                    static_cast<unsigned long long>(w.gaps));
+      out << line;
+    }
+    if (stats) {
+      std::snprintf(line, sizeof line,
+                    "\nloop (plant, last second): latency p50 %.0f us  p99 %.0f us  max %.0f us; "
+                    "period %.1f +- %.1f us (max %.0f); missed deadlines %u; soft timeouts %u\n",
+                    stats->latency_p50_us(), stats->latency_p99_us(), stats->latency_max_us(),
+                    stats->period_mean_us(), stats->period_stddev_us(), stats->period_max_us(),
+                    stats->missed_deadlines(), stats->soft_timeouts());
+      out << line;
+    }
+    out << "\n";
+    std::snprintf(line, sizeof line, "%5s %12s %12s %12s %12s %12s %6s %5s\n", "joint",
+                  "error [mrad]", "torque [N·m]", "K1", "K2", "K3", "adapt", "hold");
+    out << line;
+    for (const auto& [j, v] : joints) {
+      std::snprintf(line, sizeof line, "%5d %12s %12s %12s %12s %12s %6s %5s\n", j,
+                    v.have_state ? std::to_string(1e3 * v.error).substr(0, 10).c_str() : "-",
+                    v.have_command ? std::to_string(v.torque).substr(0, 10).c_str() : "-",
+                    v.have_diag ? std::to_string(v.k1).substr(0, 10).c_str() : "-",
+                    v.have_diag ? std::to_string(v.k2).substr(0, 10).c_str() : "-",
+                    v.have_diag ? std::to_string(v.k3).substr(0, 10).c_str() : "-",
+                    v.have_diag ? (v.adapt ? "on" : "off") : "-",
+                    (hold_mask >> (j - 1)) & 1u ? "yes" : "no");
+      out << line;
+    }
+    std::fputs(out.str().c_str(), stdout);
+    std::fflush(stdout);
+    if (o.once) break;
+  }
+  return 0;
+}
+
+}  // namespace armloop::supervisor

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# armloop diff and armloop sweep on real in-process runs.
+#   tools_test.sh ARMLOOP_BINARY SOURCE_ROOT
+set -euo pipefail
+bin=$1
+src=$2
+scen="$src/supervisor/scenarios"
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail() {
+  echo "tools: FAIL: $*" >&2
+  exit 1
+}
+
+# --- diff: identical runs, then a planted difference at step 100, column u2 ---------------------
+"$bin" run --mode inprocess "$scen/payload-normalized.textproto" --out "$tmp/a" --no-figures > /dev/null
+"$bin" run --mode inprocess "$scen/payload-normalized.textproto" --out "$tmp/b" --no-figures > /dev/null
+"$bin" diff "$tmp/a" "$tmp/b" > "$tmp/diff.txt" || fail "identical runs: exit $?"
+grep -q "^identical: 2400 steps" "$tmp/diff.txt" || fail "identical runs: $(head -2 "$tmp/diff.txt")"
+cp -r "$tmp/b" "$tmp/c"
+col=$(head -1 "$tmp/c/record.csv" | tr , '\n' | grep -nx u2 | cut -d: -f1)
+awk -F, -v OFS=, -v c="$col" 'NR == 102 { $c = $c + 1e-3 } { print }' "$tmp/b/record.csv" > "$tmp/c/record.csv"
+rc=0
+"$bin" diff "$tmp/a" "$tmp/c" > "$tmp/diff.txt" || rc=$?
+[[ $rc -eq 1 ]] || fail "planted difference: exit $rc, expected 1"
+grep -q "first difference at step 100, column u2" "$tmp/diff.txt" || fail "planted difference: $(head -3 "$tmp/diff.txt")"
+grep -q "^1 of 2400 common steps differ" "$tmp/diff.txt" || fail "count: $(head -3 "$tmp/diff.txt")"
+grep -q "rms_error" "$tmp/diff.txt" || fail "no metric table"
+rc=0
+"$bin" diff "$tmp/a" "$src" > /dev/null 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "record.csv" "$tmp/err.txt" || fail "not a run directory: exit $rc"
+
+# --- sweep: 2 scenarios x 2 masses x 1 pick time = 4 runs, each equal to its single run --------
+cat > "$tmp/sweep.textproto" << EOF2
+name: "t"
+scenario: "$scen/payload-normalized.textproto"
+scenario: "$scen/payload-fixed_pid-w10.textproto"
+payload_kg: [4, 12]
+pick_time_s: [1.5]
+EOF2
+"$bin" sweep "$tmp/sweep.textproto" --out "$tmp/sw" --workers 2 > "$tmp/sweep.out" 2>&1 || fail "sweep: $(cat "$tmp/sweep.out")"
+[[ $(($(wc -l < "$tmp/sw/sweep.csv") - 1)) -eq 4 ]] || fail "sweep.csv rows"
+for s in payload-normalized payload-fixed_pid-w10; do
+  for m in 4 12; do
+    sed -e "s/events { t_s: 2.0 payload { mass_kg: 8 } }/events { t_s: 1.5 payload { mass_kg: $m } }/" \
+      "$scen/$s.textproto" > "$tmp/$s-$m.textproto"
+    grep -q "t_s: 1.5 payload { mass_kg: $m }" "$tmp/$s-$m.textproto" || fail "could not make the single run"
+    "$bin" run --mode inprocess --no-sensitivity-probe "$tmp/$s-$m.textproto" --out "$tmp/single-$s-$m" \
+      --no-figures > /dev/null
+    "$py" - "$tmp/sw/sweep.csv" "$tmp/single-$s-$m/summary.json" "$s" "$m" << 'PY' || fail "$s, $m kg: sweep != single run"
+import csv, json, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1]))
+        if r["scenario"] == sys.argv[3] and float(r["payload_kg"]) == float(sys.argv[4])]
+assert len(rows) == 1, rows
+single = json.load(open(sys.argv[2]))["joints"]
+for j, m in enumerate(single, start=1):
+    assert float(rows[0][f"rms{j}"]) == m["rms_error"], (j, rows[0][f"rms{j}"], m["rms_error"])
+    assert float(rows[0][f"torque_tv{j}"]) == m["torque_total_variation"]
+PY
+  done
+done
+printf 'name: "bad"\nscenario: []\n' > "$tmp/bad.textproto"
+rc=0
+"$bin" sweep "$tmp/bad.textproto" > /dev/null 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] || fail "bad sweep file: exit $rc"
+echo "tools: diff and sweep checks passed"
