@@ -10,15 +10,15 @@ target_compile_features(common INTERFACE cxx_std_17)
 install(TARGETS common EXPORT armloopTargets)
 install(FILES joint_vector.h errors.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
 
-armloop_library(cli SOURCES cli.cc HEADERS cli.h PUBLIC_DEPS CLI11::CLI11 common
-                PRIVATE_DEPS spdlog::spdlog)
+armloop_library(cli SOURCES cli.cc stop_signal.cc HEADERS cli.h stop_signal.h
+                PUBLIC_DEPS CLI11::CLI11 common PRIVATE_DEPS spdlog::spdlog)
 
 # Fast DDS runtime conventions shared by the services: participant and profiles, topics and QoS,
 # status handshake. Thin: no control logic here.
 armloop_library(dds_runtime
-  SOURCES dds_participant.cc dds_topics.cc dds_status.cc stop_signal.cc
-  HEADERS dds_participant.h dds_topics.h dds_status.h stop_signal.h
-  PUBLIC_DEPS armloop::dds_types common
+  SOURCES dds_participant.cc dds_topics.cc dds_status.cc
+  HEADERS dds_participant.h dds_topics.h dds_status.h
+  PUBLIC_DEPS armloop::dds_types common cli
   PRIVATE_DEPS spdlog::spdlog)
 target_compile_definitions(dds_runtime PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "common/errors.h"
+#include "common/stop_signal.h"
 
 namespace armloop::cli {
 
@@ -45,6 +46,28 @@ void apply_log_level(const std::string& level) {
     throw ConfigError("--log-level: unknown level '" + level + "'");
   }
   spdlog::set_level(parsed);
+}
+
+void add_dds_flags(CLI::App& app, int& domain, std::string& profile) {
+  app.add_option("--domain", domain, "DDS domain id (0..232)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--profile", profile,
+                 "Transport profile: default, udp, discovery-server, or an XML file")
+      ->capture_default_str();
+}
+
+int run_service(const std::string& name, const std::function<int()>& body) {
+  install_stop_handlers();
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    spdlog::error("{}: {}", name, e.what());
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", name, e.what());
+    return kExitFailure;
+  }
 }
 
 }  // namespace armloop::cli

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <string>
 
 namespace armloop::cli {
@@ -22,5 +23,12 @@ int parse(CLI::App& app, int argc, char** argv);
 
 // Applies a --log-level value to spdlog's default logger (stderr). Throws ConfigError if unknown.
 void apply_log_level(const std::string& level);
+
+// The flags every DDS service shares: --domain (0..232) and --profile.
+void add_dds_flags(CLI::App& app, int& domain, std::string& profile);
+
+// A service's body after parsing: installs the SIGINT/SIGTERM stop handlers and runs `body`,
+// turning a ConfigError into exit 2 and any other exception into exit 1, logged with `name`.
+int run_service(const std::string& name, const std::function<int()>& body);
 
 }  // namespace armloop::cli

@@ -41,6 +41,23 @@ void load_profiles_once(const std::string& file) {
 
 }  // namespace
 
+eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
+  return {static_cast<int32_t>(d.count() / 1000000000),
+          static_cast<uint32_t>(d.count() % 1000000000)};
+}
+
+std::int32_t publication_matches(fdds::DataWriter* writer) {
+  fdds::PublicationMatchedStatus s;
+  writer->get_publication_matched_status(s);
+  return s.current_count;
+}
+
+std::int32_t subscription_matches(fdds::DataReader* reader) {
+  fdds::SubscriptionMatchedStatus s;
+  reader->get_subscription_matched_status(s);
+  return s.current_count;
+}
+
 std::string profile_file(const std::string& profile) {
   if (profile.find('/') != std::string::npos || fs::path(profile).extension() == ".xml") {
     if (!fs::exists(profile)) throw ConfigError("--profile " + profile + ": no such file");

@@ -13,6 +13,8 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <chrono>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -25,6 +27,12 @@ namespace fdds = eprosima::fastdds::dds;
 // The XML file of a profile name ("default", "udp", "discovery-server") or a path to an XML file.
 // Throws ConfigError naming the profiles there are.
 std::string profile_file(const std::string& profile);
+
+// Fast DDS's duration type from a std::chrono one.
+eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d);
+// How many remote endpoints are matched right now.
+std::int32_t publication_matches(fdds::DataWriter* writer);
+std::int32_t subscription_matches(fdds::DataReader* reader);
 
 class Participant {
  public:

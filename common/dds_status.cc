@@ -43,9 +43,7 @@ void StatusPublisher::publish(msg::ParticipantState state, std::uint64_t run_id,
 }
 
 void StatusPublisher::flush(std::chrono::milliseconds timeout) {
-  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
-  writer_->wait_for_acknowledgments(
-      {static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000)});
+  writer_->wait_for_acknowledgments(to_duration(timeout));
 }
 
 std::string state_name(msg::ParticipantState state) {

@@ -21,10 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("--joint", o.joint, "The joint this process controls (1..n)")
       ->required()
       ->check(CLI::Range(1, 16));
-  app.add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "Transport profile: default, udp, discovery-server, or an XML file")
-      ->capture_default_str();
+  cli::add_dds_flags(app, o.domain, o.profile);
   app.add_option("--scenario-timeout-s", scenario_s, "How long to wait for the scenario")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -39,14 +36,5 @@ int main(int argc, char** argv) {
   o.scenario_timeout = std::chrono::seconds(scenario_s);
   o.ready_timeout = std::chrono::seconds(ready_s);
   o.idle_timeout = std::chrono::seconds(idle_s);
-  install_stop_handlers();
-  try {
-    return controller::run_controller_node(o);
-  } catch (const ConfigError& e) {
-    spdlog::error("armloop-controller: {}", e.what());
-    return cli::kExitUsage;
-  } catch (const std::exception& e) {
-    spdlog::error("armloop-controller: {}", e.what());
-    return cli::kExitFailure;
-  }
+  return cli::run_service("armloop-controller", [&] { return controller::run_controller_node(o); });
 }

@@ -22,22 +22,9 @@ namespace armloop::controller {
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
-
-eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
-  return {static_cast<int32_t>(d.count() / 1000000000),
-          static_cast<uint32_t>(d.count() % 1000000000)};
-}
-
-std::int32_t publication_matches(fdds::DataWriter* w) {
-  fdds::PublicationMatchedStatus s;
-  w->get_publication_matched_status(s);
-  return s.current_count;
-}
-std::int32_t subscription_matches(fdds::DataReader* r) {
-  fdds::SubscriptionMatchedStatus s;
-  r->get_subscription_matched_status(s);
-  return s.current_count;
-}
+using dds::publication_matches;
+using dds::subscription_matches;
+using dds::to_duration;
 
 class ControllerRun {
  public:

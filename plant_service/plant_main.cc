@@ -17,10 +17,7 @@ int main(int argc, char** argv) {
   cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
   plant::PlantNodeOptions o;
   int scenario_s = 30, ready_s = 30, soft_ms = 100, hard_ms = 5000;
-  app.add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "Transport profile: default, udp, discovery-server, or an XML file")
-      ->capture_default_str();
+  cli::add_dds_flags(app, o.domain, o.profile);
   app.add_option("--scenario-timeout-s", scenario_s, "How long to wait for the scenario")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -39,14 +36,5 @@ int main(int argc, char** argv) {
   o.ready_timeout = std::chrono::seconds(ready_s);
   o.soft_timeout = std::chrono::milliseconds(soft_ms);
   o.hard_timeout = std::chrono::milliseconds(hard_ms);
-  install_stop_handlers();
-  try {
-    return plant::run_plant_node(o);
-  } catch (const ConfigError& e) {
-    spdlog::error("armloop-plant: {}", e.what());
-    return cli::kExitUsage;
-  } catch (const std::exception& e) {
-    spdlog::error("armloop-plant: {}", e.what());
-    return cli::kExitFailure;
-  }
+  return cli::run_service("armloop-plant", [&] { return plant::run_plant_node(o); });
 }

@@ -28,27 +28,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using eprosima::fastrtps::types::ReturnCode_t;
 namespace fdds = eprosima::fastdds::dds;
+using dds::publication_matches;
+using dds::subscription_matches;
+using dds::to_duration;
 
 std::int64_t wall_now_ns() {
   eprosima::fastrtps::rtps::Time_t t;
   eprosima::fastrtps::rtps::Time_t::now(t);
   return t.to_ns();
-}
-
-eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
-  return {static_cast<int32_t>(d.count() / 1000000000),
-          static_cast<uint32_t>(d.count() % 1000000000)};
-}
-
-std::int32_t publication_matches(fdds::DataWriter* w) {
-  fdds::PublicationMatchedStatus s;
-  w->get_publication_matched_status(s);
-  return s.current_count;
-}
-std::int32_t subscription_matches(fdds::DataReader* r) {
-  fdds::SubscriptionMatchedStatus s;
-  r->get_subscription_matched_status(s);
-  return s.current_count;
 }
 
 // One run of the plant, from the received scenario to the last step.

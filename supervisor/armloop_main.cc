@@ -243,13 +243,7 @@ int main(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   run->add_option("--seed", seed,
                   "Replace the scenario's seed (initial weights, measurement noise)");
-  run->add_option("--domain", domain, "DDS domain id of the run (0..232; distributed modes)")
-      ->check(CLI::Range(0, 232))
-      ->capture_default_str();
-  run->add_option("--profile", profile,
-                  "DDS transport profile: default, udp, discovery-server, or an XML file "
-                  "(distributed modes)")
-      ->capture_default_str();
+  cli::add_dds_flags(*run, domain, profile);  // distributed modes
   run->add_flag("--no-sensitivity-probe", no_probe,
                 "inprocess: skip the analysis-only finite difference of the plant (its record "
                 "column sens_true is then NaN, as in distributed runs)");
@@ -294,12 +288,7 @@ int main(int argc, char** argv) {
   top->add_flag("--once", mon.once, "Print one snapshot and exit");
   top->add_option("--duration-s", mon.duration_s, "--once: observe this long (default 1.5 s)")
       ->check(CLI::PositiveNumber);
-  for (auto* sub : {echo, top}) {
-    sub->add_option("--domain", mon.domain, "DDS domain id")
-        ->check(CLI::Range(0, 232))
-        ->capture_default_str();
-    sub->add_option("--profile", mon.profile, "DDS transport profile")->capture_default_str();
-  }
+  for (auto* sub : {echo, top}) cli::add_dds_flags(*sub, mon.domain, mon.profile);
 
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);

@@ -251,13 +251,8 @@ int top_command(const MonitorOptions& o) {
 
   if (o.once) {
     // A snapshot measures rates: start once the plant's state stream is matched (bounded).
-    dds::wait_until(
-        [&] {
-          fdds::SubscriptionMatchedStatus m;
-          state_r->get_subscription_matched_status(m);
-          return m.current_count > 0;
-        },
-        [] { return stop_requested(); }, std::chrono::seconds(3));
+    dds::wait_until([&] { return dds::subscription_matches(state_r) > 0; },
+                    [] { return stop_requested(); }, std::chrono::seconds(3));
   }
   while (!stop_requested()) {
     const auto frame_start = Clock::now();

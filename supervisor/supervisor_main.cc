@@ -28,10 +28,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--out", o.out_dir, "Run directory (default runs/<scenario name>)");
   app.add_option("--seed", o.seed, "Replace the scenario's seed");
-  app.add_option("--domain", o.domain, "DDS domain id (0..232)")->capture_default_str();
-  app.add_option("--profile", o.profile,
-                 "Transport profile: default, udp, discovery-server, or an XML file")
-      ->capture_default_str();
+  cli::add_dds_flags(app, o.domain, o.profile);
   app.add_flag("--no-figures", no_figures, "Do not draw the figures");
   app.add_option("--ready-timeout-s", ready_s, "How long to wait for every process to be ready")
       ->check(CLI::PositiveNumber)
@@ -44,14 +41,5 @@ int main(int argc, char** argv) {
   o.figures = !no_figures;
   o.ready_timeout = std::chrono::seconds(ready_s);
   o.stall_timeout = std::chrono::seconds(stall_s);
-  install_stop_handlers();
-  try {
-    return supervisor::run_supervisor_node(o);
-  } catch (const ConfigError& e) {
-    spdlog::error("armloop-supervisor: {}", e.what());
-    return cli::kExitUsage;
-  } catch (const std::exception& e) {
-    spdlog::error("armloop-supervisor: {}", e.what());
-    return cli::kExitFailure;
-  }
+  return cli::run_service("armloop-supervisor", [&] { return supervisor::run_supervisor_node(o); });
 }
