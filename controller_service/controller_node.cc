@@ -111,6 +111,7 @@ class ControllerRun {
       while (dds::take_valid(state_reader_, js)) {
         if (js.run_id() != run_id_ || js.joint() != options_.joint) continue;
         last_state = std::chrono::steady_clock::now();
+        if (steps_ == 0) status_.publish(msg::PARTICIPANT_RUNNING, run_id_);  // once
         answer(js);
       }
     }

@@ -225,6 +225,7 @@ int main(int argc, char** argv) {
   std::string log_level = "warn";
   cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
   app.require_subcommand(1);
+  app.fallthrough();  // --log-level may also follow the subcommand
 
   auto* run = app.add_subcommand("run", "Run a scenario and write its run directory");
   std::string scenario, mode = "lockstep", out, profile = "default";

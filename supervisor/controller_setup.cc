@@ -33,6 +33,18 @@ ControllerSet build_controllers(const RunConfig& cfg) {
   return set;
 }
 
+std::vector<std::string> read_checkpoints(const RunConfig& cfg, const std::string& scenario_path) {
+  std::vector<std::string> texts;
+  for (const auto& spec : cfg.controllers) {
+    try {
+      texts.push_back(spec.load_weights.empty() ? "" : read_weights_text(spec.load_weights));
+    } catch (const InputError& e) {
+      throw ConfigError(scenario_path + ": load_weights: " + e.what());
+    }
+  }
+  return texts;
+}
+
 std::string weights_target(const RunConfig& cfg, int joint, const std::string& run_dir) {
   const auto& spec = cfg.controllers.at(static_cast<std::size_t>(joint));
   if (spec.save_weights.empty()) return "";

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/run_config.h"
@@ -19,6 +20,11 @@ namespace armloop::supervisor {
 std::unique_ptr<controller::JointController> build_controller(
     const RunConfig& cfg, int joint, const std::string* weights_text = nullptr);
 ControllerSet build_controllers(const RunConfig& cfg);
+
+// The text of every checkpoint the scenario loads, per joint ("" where none): what the supervisor
+// ships to the controllers. Throws ConfigError "scenario_path: checkpoint: reason" when one cannot
+// be read, before anything starts.
+std::vector<std::string> read_checkpoints(const RunConfig& cfg, const std::string& scenario_path);
 
 // Where joint `joint`'s (0-based) checkpoint goes: its save_weights, relative to run_dir; "" if
 // the scenario asks for none.

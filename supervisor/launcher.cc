@@ -14,6 +14,7 @@
 
 #include "common/dds_participant.h"
 #include "common/stop_signal.h"
+#include "supervisor/controller_setup.h"
 #include "supervisor/scenario_loader.h"
 
 extern char** environ;
@@ -96,8 +97,11 @@ void signal_all(std::vector<Child>& children, int sig) {
 int launch_distributed(const LaunchOptions& o) {
   int joints = 0;
   try {
-    joints =
-        parse_scenario(read_scenario_text(o.scenario_path), o.scenario_path, o.seed).joint_count();
+    const RunConfig cfg =
+        parse_scenario(read_scenario_text(o.scenario_path), o.scenario_path, o.seed);
+    read_checkpoints(cfg, o.scenario_path);  // a missing checkpoint: nothing started
+    dds::profile_file(o.profile);            // an unknown profile: one message, nothing started
+    joints = cfg.joint_count();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop run: %s\n", e.what());
     return 2;

@@ -484,9 +484,7 @@ int run_supervisor_node(const SupervisorOptions& o) {
   try {
     text = read_scenario_text(o.scenario_path);
     cfg = parse_scenario(text, o.scenario_path, o.seed);
-    for (const auto& spec : cfg.controllers) {
-      weights.push_back(spec.load_weights.empty() ? "" : read_weights_text(spec.load_weights));
-    }
+    weights = read_checkpoints(cfg, o.scenario_path);
     if (cfg.joint_count() > 31) throw ConfigError(o.scenario_path + ": at most 31 joints");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop-supervisor: %s\n", e.what());

@@ -111,6 +111,10 @@ add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
 add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
 add_test(NAME distributed_monitor COMMAND ${distributed_test} monitor 76)
 set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120)
+add_test(NAME bad_scenarios
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_scenarios_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_scenarios PROPERTIES LABELS "tool" TIMEOUT 120)
 add_test(NAME tools_diff_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/tools_test.sh
                  $<TARGET_FILE:armloop> ${PROJECT_SOURCE_DIR})
