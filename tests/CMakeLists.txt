@@ -1,6 +1,9 @@
 # Tests mirror the source layout: tests/<folder>/<component>_test.cc tests <folder>/<component>.
 include(GoogleTest)
 
+# Every unit test, so that a sanitizer build can build just these (scripts/test).
+add_custom_target(unit_tests)
+
 # armloop_test(<name> SOURCES ... DEPS ... [LABELS ...])
 function(armloop_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
@@ -8,6 +11,9 @@ function(armloop_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   armloop_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  if("unit" IN_LIST ARG_LABELS)
+    add_dependencies(unit_tests ${name})
+  endif()
 endfunction()
 
 armloop_test(arm_params_test SOURCES plant_service/arm_params_test.cc
