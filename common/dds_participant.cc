@@ -46,6 +46,12 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
           static_cast<uint32_t>(d.count() % 1000000000)};
 }
 
+std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
+  std::uint64_t id = 1469598103934665603ULL;  // FNV-1a over the handle's 16 bytes
+  for (std::size_t i = 0; i < 16; ++i) id = (id ^ h.value[i]) * 1099511628211ULL;
+  return id;
+}
+
 std::int32_t publication_matches(fdds::DataWriter* writer) {
   fdds::PublicationMatchedStatus s;
   writer->get_publication_matched_status(s);

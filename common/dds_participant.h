@@ -30,6 +30,8 @@ std::string profile_file(const std::string& profile);
 
 // Fast DDS's duration type from a std::chrono one.
 eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d);
+// A 64-bit id of the writer of a sample (SampleInfo::publication_handle), for ownership checks.
+std::uint64_t writer_id(const fdds::InstanceHandle_t& publication_handle);
 // How many remote endpoints are matched right now.
 std::int32_t publication_matches(fdds::DataWriter* writer);
 std::int32_t subscription_matches(fdds::DataReader* reader);

@@ -52,9 +52,15 @@ fdds::DataWriterQos loop_writer_qos() {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   reliable(qos);
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 64;  // per instance: enough to repair a burst at 500 Hz
-  // Samples are preallocated at their (bounded) size: no allocation when writing.
+  // Keep all: a sample leaves the writer's history only once every reliable reader has it, so a
+  // recorder that falls behind slows the writer down (write() blocks, bounded) instead of losing
+  // samples. With keep-last 64, and even 1000, the supervisor lost PlantState samples when other
+  // participants joined during a run (measured). Best-effort watchers (armloop top) never block it.
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples = 32000;  // >= max_instances x max_samples_per_instance
+  qos.resource_limits().max_instances = 16;
+  qos.resource_limits().max_samples_per_instance = 2000;  // 4 s at 500 Hz
+  qos.reliability().max_blocking_time = duration(std::chrono::seconds(2));
   qos.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return qos;

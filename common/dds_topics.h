@@ -30,9 +30,10 @@ fdds::DataReaderQos durable_reader_qos();
 // Durable and every sample kept (events: a plant that starts late still sees all of them).
 fdds::DataWriterQos event_writer_qos();
 fdds::DataReaderQos event_reader_qos();
-// The loop topics (state, commands, diagnostics). Reliable; writers keep a window of samples for
-// repair. `keep_all`: the supervisor's recorder (nothing may be dropped); otherwise the newest
-// sample per instance (what a controller or the plant acts on).
+// The loop topics (state, commands, diagnostics). Reliable; writers keep every sample until all
+// reliable readers have it (a slow recorder slows the writer, bounded, instead of losing data).
+// `keep_all`: readers that need every sample (recorder, controllers, the plant's command gate);
+// otherwise the newest sample per instance.
 fdds::DataWriterQos loop_writer_qos();
 fdds::DataReaderQos loop_reader_qos(bool keep_all);
 // Status writers with the liveliness lease above.

@@ -170,7 +170,8 @@ class ControllerRun {
     command_.joint(static_cast<std::uint16_t>(options_.joint));
     command_.run_id(run_id_);
     command_.step(static_cast<std::uint32_t>(k));
-    command_.torque(out.u);
+    // Limited here as the in-process runner limits it: the plant refuses what exceeds the limit.
+    command_.torque(supervisor::applied_torque(cfg_, out.u));
     command_writer_->write(&command_);
     diag_.joint(static_cast<std::uint16_t>(options_.joint));
     diag_.run_id(run_id_);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "common/dds_topics.h"
 #include "common/errors.h"
 #include "common/stop_signal.h"
+#include "plant_service/command_gate.h"
 #include "plant_service/loop_statistics.h"
 #include "plant_service/plant.h"
 #include "plant_service/sensor.h"
@@ -58,7 +60,9 @@ class PlantRun {
                               dds::loop_writer_qos());
     joint_writer_ = p_.writer(p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic),
                               dds::loop_writer_qos());
-    fdds::DataReaderQos command_qos = dds::loop_reader_qos(false);
+    // Keep all: every command is taken and checked (a flood on a joint's instance cannot push
+    // the owner's command out of a keep-last history before the gate sees it).
+    fdds::DataReaderQos command_qos = dds::loop_reader_qos(true);
     if (freerun_) dds::set_deadline(command_qos, 3 * period());
     command_reader_ =
         p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), command_qos);
@@ -68,6 +72,7 @@ class PlantRun {
                               dds::loop_writer_qos());
     std::random_device rd;
     state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
+    gate_ = std::make_unique<CommandGate>(n_, run_id_, cfg_.torque_limit, freerun_);
     centralized_ = static_cast<int>(std::count_if(
         cfg_.controllers.begin(), cfg_.controllers.end(),
         [](const auto& c) { return c.kind == supervisor::ControllerSpec::Kind::kComputedTorque; }));
@@ -191,27 +196,26 @@ class PlantRun {
 
   // Takes every command received; accepts those of this run for step `k` (lockstep) or for any
   // step <= k, newest wins (freerun). Returns the bit mask of joints with a command for step k.
-  void take_commands(std::uint64_t k, std::uint32_t& have_mask, bool newest_up_to_k) {
+  // Takes every command received and passes each through the gate (command_gate.h): accepted
+  // ones set the joint's torque (freerun: the newest wins). Sets the bit of each joint with an
+  // accepted command for step k.
+  void take_commands(std::uint64_t k, std::uint32_t& have_mask) {
     fdds::SampleInfo info;
     while (command_reader_->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      const int j = command_.joint() - 1;
-      if (command_.run_id() != run_id_ || j < 0 || j >= n_ || !std::isfinite(command_.torque())) {
-        ++rejected_;
+      const std::uint64_t step = command_.step();
+      if (gate_->check(command_.run_id(), command_.joint(), step, command_.torque(),
+                       dds::writer_id(info.publication_handle), k) != Rejection::kNone) {
         continue;
       }
-      const std::uint64_t step = command_.step();
+      const int j = command_.joint() - 1;
+      tau_[j] = command_.torque();
       if (step == k) {
+        have_mask |= 1u << j;
         stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
                            1e-3);
       }
-      if (newest_up_to_k ? step > k || (command_step_[j] != kNone && step < command_step_[j])
-                         : step != k) {
-        continue;  // lockstep: a stale or future step; freerun: older than what we hold
-      }
-      command_step_[j] = step;
-      tau_[j] = supervisor::applied_torque(cfg_, command_.torque());
-      if (step == k) have_mask |= 1u << j;
+      if (freerun_) stats_.add_command_age(k - step);
     }
   }
 
@@ -227,7 +231,7 @@ class PlantRun {
       auto waited = Clock::duration::zero();
       bool warned = false;
       while (have != all) {
-        take_commands(k_, have, false);
+        take_commands(k_, have);
         if (have == all) break;
         if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
         waited = Clock::now() - start;
@@ -258,7 +262,6 @@ class PlantRun {
 
   int loop_freerun() {
     tau_ = JointVector::Zero(n_);
-    command_step_.assign(static_cast<std::size_t>(n_), kNone);
     const auto p = std::chrono::duration_cast<std::chrono::nanoseconds>(period());
     timespec next;
     clock_gettime(CLOCK_MONOTONIC, &next);
@@ -280,12 +283,7 @@ class PlantRun {
           (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
       if (late_ns > p.count() / 2) stats_.add_missed_deadline();
       std::uint32_t have = 0;
-      take_commands(k_, have, true);
-      for (int i = 0; i < n_; ++i) {
-        if (command_step_[static_cast<std::size_t>(i)] != kNone) {
-          stats_.add_command_age(k_ - command_step_[static_cast<std::size_t>(i)]);
-        }
-      }
+      take_commands(k_, have);
       plant_.step(tau_);
       stats_.add_step(Clock::now());
       if (stats_.window_due()) publish_statistics(false);
@@ -295,6 +293,13 @@ class PlantRun {
 
   void publish_statistics(bool whole_run) {
     msg::LoopStatistics s = stats_.sample(whole_run);
+    s.rejected_wrong_run(static_cast<std::uint32_t>(gate_->count(Rejection::kWrongRun)));
+    s.rejected_joint(static_cast<std::uint32_t>(gate_->count(Rejection::kJoint)));
+    s.rejected_non_finite(static_cast<std::uint32_t>(gate_->count(Rejection::kNonFinite)));
+    s.rejected_over_limit(static_cast<std::uint32_t>(gate_->count(Rejection::kOverLimit)));
+    s.rejected_stale(static_cast<std::uint32_t>(gate_->count(Rejection::kStale)));
+    s.rejected_future(static_cast<std::uint32_t>(gate_->count(Rejection::kFuture)));
+    s.rejected_foreign_writer(static_cast<std::uint32_t>(gate_->count(Rejection::kForeignWriter)));
     s.participant(whole_run ? "plant-run" : "plant");
     s.run_id(run_id_);
     stats_writer_->write(&s);
@@ -322,9 +327,8 @@ class PlantRun {
   std::vector<msg::ScenarioEvent> pending_;
   std::uint64_t k_ = 0;
   JointVector q_meas_, qdot_meas_, tau_;
-  std::vector<std::uint64_t> command_step_ = std::vector<std::uint64_t>(kMaxJoints, kNone);
   std::int64_t published_ns_ = 0;
-  std::uint64_t rejected_ = 0;
+  std::unique_ptr<CommandGate> gate_;
   msg::PlantState state_;
   msg::JointState joint_;
   msg::JointCommand command_;

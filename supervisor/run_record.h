@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace armloop::supervisor {
@@ -44,6 +45,8 @@ struct RunRecord {
   std::vector<std::string> controller;  // label per joint
   std::uint64_t samples_lost = 0;
   std::vector<std::uint64_t> guard_events;  // per joint
+  // Distributed runs: the commands the plant refused, by reason (empty in-process).
+  std::vector<std::pair<std::string, std::uint64_t>> rejected;
 
   const JointRow& at(std::size_t step, int joint) const {
     return joints[step * static_cast<std::size_t>(joint_count) + static_cast<std::size_t>(joint)];

@@ -219,6 +219,13 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   f["samples_lost"] = number(static_cast<double>(rec.samples_lost));
   f["complete"] = boolean(rec.samples_lost == 0 && rec.steps.size() == rec.steps_expected);
   f["record_sha256"] = text(sha);
+  if (!rec.rejected.empty()) {
+    Value rejected;
+    auto& rf = *rejected.mutable_struct_value()->mutable_fields();
+    for (const auto& [reason, count] : rec.rejected)
+      rf[reason] = number(static_cast<double>(count));
+    f["rejected"] = rejected;
+  }
   ListValue joints;
   for (const JointMetrics& j : metrics.joints) {
     Value v;

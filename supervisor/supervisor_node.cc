@@ -14,6 +14,7 @@
 #include "common/dds_topics.h"
 #include "common/errors.h"
 #include "common/stop_signal.h"
+#include "plant_service/command_gate.h"
 #include "supervisor/controller_setup.h"
 #include "supervisor/loop_parts.h"
 #include "supervisor/metrics.h"
@@ -57,6 +58,7 @@ class SupervisorRun {
     std::random_device rd;
     run_id_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
               static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
+    gate_ = plant::CommandGate(n_, run_id_, cfg_.torque_limit, true);
     scenario_writer_ = p_.writer(p_.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic),
                                  dds::durable_writer_qos());
     event_writer_ = p_.writer(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
@@ -223,10 +225,18 @@ class SupervisorRun {
       s.has_state = true;
     }
     msg::JointCommand c;
-    while (dds::take_valid(command_reader_, c)) {
+    fdds::SampleInfo info;
+    while (command_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
       any = true;
       const int j = c.joint() - 1;
-      if (c.run_id() != run_id_ || c.step() >= cfg_.steps || j < 0 || j >= n_) continue;
+      if (c.step() >= cfg_.steps) continue;
+      // The plant's gate, so that the record holds what the plant could apply: the owner's.
+      if (gate_.check(c.run_id(), c.joint(), c.step(), c.torque(),
+                      dds::writer_id(info.publication_handle),
+                      cfg_.steps) != plant::Rejection::kNone) {
+        continue;
+      }
       commands_[c.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] = c;
       steps_[c.step()].command_mask |= 1u << j;
     }
@@ -243,6 +253,25 @@ class SupervisorRun {
       if (st.run_id() == run_id_ && st.participant() == "plant-run") run_stats_ = st;
     }
     return any;
+  }
+
+  // "step k: state, command of joint 2, ..." for the first incomplete step.
+  std::string first_missing() const {
+    for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
+      const StepSamples& s = steps_[k];
+      std::string what;
+      if (!s.has_state) what = "state";
+      for (int j = 0; j < n_; ++j) {
+        if (!(s.command_mask & (1u << j)))
+          what +=
+              (what.empty() ? "" : ", ") + std::string("command of joint ") + std::to_string(j + 1);
+        if (!(s.diag_mask & (1u << j)))
+          what += (what.empty() ? "" : ", ") + std::string("diagnostics of joint ") +
+                  std::to_string(j + 1);
+      }
+      if (!what.empty()) return "step " + std::to_string(k) + ": " + what;
+    }
+    return steps_[cfg_.steps].has_state ? "none" : "the final state";
   }
 
   bool complete_up_to(std::uint64_t k) const {
@@ -281,7 +310,7 @@ class SupervisorRun {
           plant != peers_.end() && plant->second.last.state() == msg::PARTICIPANT_DONE;
       if (plant_done && recorded_ >= cfg_.steps && steps_[cfg_.steps].has_state) return true;
       if (plant_done && Clock::now() - last_sample > std::chrono::seconds(2)) {
-        why = "the plant finished but samples are missing";
+        why = "the plant finished but samples are missing, first at " + first_missing();
         return false;
       }
       why = peer_problem();
@@ -335,6 +364,16 @@ class SupervisorRun {
     for (const auto& c : cfg_.controllers) rec.controller.push_back(c.label());
     rec.events = events_;
     rec.guard_events.assign(static_cast<std::size_t>(n_), 0);
+    if (run_stats_) {
+      const msg::LoopStatistics& s = *run_stats_;
+      rec.rejected = {{"wrong_run", s.rejected_wrong_run()},
+                      {"joint", s.rejected_joint()},
+                      {"non_finite", s.rejected_non_finite()},
+                      {"over_limit", s.rejected_over_limit()},
+                      {"stale", s.rejected_stale()},
+                      {"future", s.rejected_future()},
+                      {"foreign_writer", s.rejected_foreign_writer()}};
+    }
     controller::ArmSignals arm;
     JointVector q_d_next;
     const std::uint32_t all = (1u << n_) - 1u;
@@ -464,6 +503,7 @@ class SupervisorRun {
   fdds::DataReader* diag_reader_ = nullptr;
   fdds::DataReader* checkpoint_reader_ = nullptr;
   fdds::DataReader* stats_reader_ = nullptr;
+  plant::CommandGate gate_{n_, 0, cfg_.torque_limit, true};  // run id set in the constructor
   std::map<std::string, PeerStatus> peers_;
   std::vector<StepSamples> steps_;
   std::vector<msg::JointCommand> commands_;

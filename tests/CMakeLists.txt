@@ -34,6 +34,8 @@ armloop_test(proto_types_test SOURCES idl/proto_types_test.cc DEPS armloop::prot
 armloop_test(cli_test SOURCES common/cli_test.cc DEPS armloop::cli LABELS unit)
 armloop_test(dds_topics_test SOURCES common/dds_topics_test.cc DEPS armloop::dds_runtime
              LABELS unit)
+armloop_test(command_gate_test SOURCES plant_service/command_gate_test.cc
+             DEPS armloop::plant_core LABELS unit)
 armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
              DEPS armloop::plant_node LABELS unit)
 
@@ -91,6 +93,12 @@ add_test(NAME clang_format
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(clang_format PROPERTIES LABELS "lint" TIMEOUT 120)
 
+# A bad-command injector (a separate participant) for the adversarial test. Not installed.
+add_executable(armloop-test-injector tools/command_injector.cc)
+target_link_libraries(armloop-test-injector PRIVATE armloop::dds_runtime armloop::cli)
+target_compile_definitions(armloop-test-injector PRIVATE ARMLOOP_VERSION="${PROJECT_VERSION}")
+armloop_warnings(armloop-test-injector)
+
 # The distributed run: real processes over Fast DDS on loopback, one domain id per test.
 set(distributed_test bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/distributed_test.sh
     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
@@ -109,6 +117,8 @@ foreach(family nominal mismatch payload generalization noisy nlink)
   math(EXPR domain "${domain} + 1")
 endforeach()
 add_test(NAME distributed_freerun COMMAND ${distributed_test} freerun 70)
+# Free runs keep the wall clock: they assert completeness and timing, so nothing runs beside them.
+set_tests_properties(distributed_freerun PROPERTIES RUN_SERIAL TRUE)
 add_test(NAME distributed_missing_controller COMMAND ${distributed_test} missing_controller 71)
 add_test(NAME distributed_missing_controller_6_links
          COMMAND ${distributed_test} missing_controller 75 arm6-payload-fixed_pid 4)
@@ -116,7 +126,10 @@ add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72
 add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
 add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
 add_test(NAME distributed_monitor COMMAND ${distributed_test} monitor 76)
-set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120)
+# Not registered yet: `distributed_test.sh adversarial` (10^4 bad commands during a run) shows that
+# the plant applies none of them, but the flood can also make the recorder lose legitimate
+# samples and outlast the run; the faults issue fixes that before the case joins ctest.
+set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)
 add_test(NAME bad_scenarios
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_scenarios_test.sh
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})

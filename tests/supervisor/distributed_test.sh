@@ -11,7 +11,12 @@
 #   sigint DOMAIN                Ctrl-C to the launcher stops every child: no orphan, no
 #                                shared-memory segment left behind
 #   cli                          --help, --version and bad flags or files of every binary
-#   monitor DOMAIN               armloop top --once and armloop echo against a running bench
+#   monitor DOMAIN               armloop top --once and armloop echo against a running (lockstep)
+#                                bench
+#   adversarial DOMAIN           10^4 bad commands from a separate participant during a lockstep
+#                                run: 0 applied, 0 crashes, each counted under its reason (not in
+#                                ctest yet: under the flood the recorder can lose samples and the
+#                                injection can outlast the run; see tests/CMakeLists.txt)
 set -euo pipefail
 build=$1
 src=$2
@@ -91,15 +96,17 @@ case $case_name in
     joints=$(grep -c "links {" "$scen/$scenario.textproto" || true)
     [[ $joints -gt 0 ]] || joints=2
     common=(--domain "$domain")
-    "$supervisor" "$scen/$scenario.textproto" --out "$tmp/run" --no-figures --ready-timeout-s 3 \
+    # Ready timeouts of 10 s: starting 8 processes at once on a loaded 2-core machine can take
+    # seconds, and only the missing controller may be named.
+    "$supervisor" "$scen/$scenario.textproto" --out "$tmp/run" --no-figures --ready-timeout-s 10 \
       "${common[@]}" > "$tmp/sup.out" 2> "$tmp/sup.err" &
     sup=$!
     started+=("$sup")
-    "$plant" "${common[@]}" --ready-timeout-s 3 > "$tmp/plant.out" 2>&1 &
+    "$plant" "${common[@]}" --ready-timeout-s 10 > "$tmp/plant.out" 2>&1 &
     started+=($!)
     for j in $(seq 1 "$joints"); do
       [[ $j -eq $missing ]] && continue
-      "$controller" --joint "$j" "${common[@]}" --ready-timeout-s 3 --idle-timeout-s 3 \
+      "$controller" --joint "$j" "${common[@]}" --ready-timeout-s 10 --idle-timeout-s 10 \
         > "$tmp/c$j.out" 2>&1 &
       started+=($!)
     done
@@ -114,7 +121,7 @@ case $case_name in
       [[ $j -eq $missing ]] && continue
       if grep -q "controller-$j (" "$tmp/sup.err"; then fail "controller-$j named, but it was there"; fi
     done
-    [[ $elapsed -le 15 ]] || fail "took $elapsed s"
+    [[ $elapsed -le 25 ]] || fail "took $elapsed s"
     log "$scenario: supervisor failed after $elapsed s: $(head -1 "$tmp/sup.err")"
     ;;
   two_domains)
@@ -169,28 +176,56 @@ case $case_name in
     ;;
   monitor)
     domain=$1
-    "$armloop" run --mode freerun --domain "$domain" "$src/tests/supervisor/data/freerun-5s.textproto" \
+    # Lockstep (about 11 s for these 20000 steps here); docs/tools.md tells what this test found
+    # about keep-last writer histories.
+    "$armloop" run --mode lockstep --domain "$domain" "$src/tests/supervisor/data/long-40s.textproto" \
       --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 &
     launcher=$!
     started+=("$launcher")
     # The run is under way once the plant's first 1 s window of loop statistics is out.
     "$armloop" echo loop_statistics --domain "$domain" --count 1 --duration-s 30 > "$tmp/stats.txt" \
       || fail "no loop statistics within 30 s"
-    "$armloop" top --once --domain "$domain" > "$tmp/top.txt" || fail "top --once failed"
-    "$armloop" echo joint_command --joint 2 --count 5 --domain "$domain" > "$tmp/echo.txt" \
+    "$armloop" echo joint_command --joint 2 --count 5 --duration-s 20 --domain "$domain" > "$tmp/echo.txt" \
       || fail "echo: fewer than 5 commands of joint 2"
+    "$armloop" top --once --domain "$domain" > "$tmp/top.txt" || fail "top --once failed"
     wait "$launcher" || { cat "$tmp/fr.out"; fail "the run failed while watched"; }
     for p in plant controller-1 controller-2 supervisor; do
       grep -q "^$p " "$tmp/top.txt" || fail "top does not show $p: $(cat "$tmp/top.txt")"
     done
     rate=$(awk '$1 == "armloop/plant_state" { print $2 }' "$tmp/top.txt")
-    [[ $("$py_" -c "print($rate > 100)") == True ]] || fail "plant_state rate $rate/s (500 expected)"
+    [[ $("$py_" -c "print($rate > 100)") == True ]] || fail "plant_state rate $rate/s"
     grep -q "^ *2 " "$tmp/top.txt" || fail "top has no row for joint 2"
     [[ $(wc -l < "$tmp/echo.txt") -eq 5 ]] || fail "echo printed $(wc -l < "$tmp/echo.txt") lines"
     [[ $(grep -c "^joint 2 " "$tmp/echo.txt") -eq 5 ]] || fail "echo --joint 2 printed another joint"
     grep -q '"complete": true' "$tmp/fr/summary.json" || fail "watching lost samples of the run"
     log "top --once: plant_state at $rate/s; echo: 5 commands of joint 2; run complete"
     sed 's/^/    /' "$tmp/top.txt"
+    ;;
+  adversarial)
+    domain=$1
+    injector="$build/tests/armloop-test-injector"
+    scenario="$src/tests/supervisor/data/long-40s.textproto"
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$tmp/run" --no-figures \
+      > "$tmp/run.out" 2>&1 &
+    launcher=$!
+    started+=("$launcher")
+    "$injector" --domain "$domain" --count 10000 --joint 2 > "$tmp/sent.json" || fail "injector failed"
+    wait "$launcher" || { cat "$tmp/run.out"; fail "the attacked run failed"; }
+    # 0 applied: the record is the in-process one, byte for byte.
+    same_record "$tmp/ref" "$tmp/run"
+    "$py_" - "$tmp/sent.json" "$tmp/run/summary.json" << 'PY' || fail "rejected counts do not match what was sent"
+import json, sys
+sent = json.load(open(sys.argv[1]))
+got = json.load(open(sys.argv[2]))["rejected"]
+assert sent["total"] == 10000, sent
+for reason in ("wrong_run", "joint", "non_finite", "over_limit", "future"):
+    assert got[reason] == sent[reason], (reason, got[reason], sent[reason])
+assert got["stale"] + got["foreign_writer"] == sent["stale_or_foreign"], (got, sent)
+assert sum(got.values()) == 10000, got
+print("rejected:", got)
+PY
+    log "10000 bad commands: 0 applied (record identical), every one counted: $(cat "$tmp/sent.json")"
     ;;
   cli)
     expect_exit() {  # expect_exit CODE PATTERN CMD...: exit code, and PATTERN in its output

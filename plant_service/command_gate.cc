@@ -1,0 +1,72 @@
+#include "plant_service/command_gate.h"
+
+#include <cmath>
+
+namespace armloop::plant {
+
+const char* rejection_name(Rejection r) {
+  switch (r) {
+    case Rejection::kWrongRun:
+      return "wrong_run";
+    case Rejection::kJoint:
+      return "joint";
+    case Rejection::kNonFinite:
+      return "non_finite";
+    case Rejection::kOverLimit:
+      return "over_limit";
+    case Rejection::kStale:
+      return "stale";
+    case Rejection::kFuture:
+      return "future";
+    case Rejection::kForeignWriter:
+      return "foreign_writer";
+    case Rejection::kNone:
+      break;
+  }
+  return "none";
+}
+
+CommandGate::CommandGate(int joints, std::uint64_t run_id, std::optional<double> torque_limit,
+                         bool freerun)
+    : joints_(joints),
+      run_id_(run_id),
+      limit_(torque_limit.value_or(kHardTorqueLimit)),
+      freerun_(freerun) {}
+
+Rejection CommandGate::check(std::uint64_t run_id, int joint, std::uint64_t step, double torque,
+                             std::uint64_t writer, std::uint64_t k) {
+  Rejection r = Rejection::kNone;
+  const auto j = static_cast<std::size_t>(joint - 1);
+  if (run_id != run_id_) {
+    r = Rejection::kWrongRun;
+  } else if (joint < 1 || joint > joints_) {
+    r = Rejection::kJoint;
+  } else if (!std::isfinite(torque)) {
+    r = Rejection::kNonFinite;
+  } else if (std::abs(torque) > limit_) {
+    r = Rejection::kOverLimit;
+  } else if (step > k) {
+    r = Rejection::kFuture;
+  } else if (freerun_ ? applied_[j] && step < last_step_[j] : step < k) {
+    r = Rejection::kStale;
+  } else if (owned_[j] && owner_[j] != writer) {
+    r = Rejection::kForeignWriter;
+  }
+  if (r != Rejection::kNone) {
+    ++counts_[static_cast<std::size_t>(r)];
+    return r;
+  }
+  owned_[j] = true;
+  owner_[j] = writer;
+  applied_[j] = true;
+  last_step_[j] = step;
+  return r;
+}
+
+std::uint64_t CommandGate::total() const {
+  std::uint64_t t = 0;
+  for (auto c : counts_) t += c;
+  return t;
+}
+
+}  // namespace armloop::plant
