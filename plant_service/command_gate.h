@@ -1,6 +1,7 @@
 // What stands between the DDS command topic and the plant: every JointCommand is checked before
-// it may be applied, and every refusal is counted by reason (docs/faults.md). Pure: no DDS, no
-// I/O; the plant node feeds it the fields of each sample and the id of the writer that sent it.
+// it may be applied, and every refusal is counted by reason (docs/architecture.md, the sync
+// contract; summary.json `rejected`). Pure: no DDS, no I/O; the plant node feeds it the fields of
+// each sample and the id of the writer that sent it.
 //
 // A command is applied only if it is of this run, for a joint 1..n, finite, within the torque
 // limit (the scenario's, else kHardTorqueLimit), for the right step (lockstep: the step the plant
