@@ -63,6 +63,7 @@ msg::LoopStatistics LoopStatisticsAccumulator::sample(bool whole_run) {
   s.latency_max_us(percentile(from, 1.0));
   s.missed_deadlines(missed_deadlines_);
   s.soft_timeouts(soft_timeouts_);
+  s.max_command_age(static_cast<std::uint32_t>(max_command_age_));
   if (!whole_run) {
     window_period_ = Moments{};
     window_steps_ = 0;

@@ -29,7 +29,6 @@ class LoopStatisticsAccumulator {
   bool window_due() const { return Clock::now() - window_start_ >= std::chrono::seconds(1); }
   // The window's (or the whole run's) statistics; a window sample starts the next window.
   msg::LoopStatistics sample(bool whole_run);
-  std::uint64_t max_command_age() const { return max_command_age_; }
 
  private:
   struct Moments {

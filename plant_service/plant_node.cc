@@ -305,8 +305,6 @@ class PlantRun {
     stats_writer_->write(&s);
   }
 
-  static constexpr std::uint64_t kNone = ~std::uint64_t{0};
-
   dds::Participant& p_;
   dds::StatusPublisher& status_;
   const supervisor::RunConfig& cfg_;

@@ -279,6 +279,7 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
     tf["period_us"] = period;
     tf["missed_deadlines"] = number(static_cast<double>(l.missed_deadlines));
     tf["soft_timeouts"] = number(static_cast<double>(l.soft_timeouts));
+    tf["max_command_age_steps"] = number(static_cast<double>(l.max_command_age_steps));
   }
   if (!timing.processes.empty()) {
     ListValue processes;

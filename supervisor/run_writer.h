@@ -26,6 +26,7 @@ struct LoopTiming {
   double period_mean_us = 0, period_stddev_us = 0, period_max_us = 0;  // step start to start
   std::uint64_t missed_deadlines = 0;                                  // freerun overruns
   std::uint64_t soft_timeouts = 0;                                     // lockstep slow waits
+  std::uint64_t max_command_age_steps = 0;                             // freerun: stalest command
 };
 
 struct RunTiming {

@@ -274,7 +274,8 @@ class SupervisorRun {
     return steps_[cfg_.steps].has_state ? "none" : "the final state";
   }
 
-  bool complete_up_to(std::uint64_t k) const {
+  // Advances recorded_ over the steps that are complete, up to k.
+  bool complete_up_to(std::uint64_t k) {
     const std::uint32_t all = (1u << n_) - 1u;
     for (; recorded_ < k; ++recorded_) {
       const StepSamples& s = steps_[recorded_];
@@ -428,6 +429,7 @@ class SupervisorRun {
       l.period_max_us = run_stats_->period_max_us();
       l.missed_deadlines = run_stats_->missed_deadlines();
       l.soft_timeouts = run_stats_->soft_timeouts();
+      l.max_command_age_steps = run_stats_->max_command_age();
       t.loop = l;
     }
     for (int i = 0; i <= n_; ++i) {
@@ -512,7 +514,7 @@ class SupervisorRun {
   std::map<int, std::string> checkpoints_;
   std::optional<msg::LoopStatistics> run_stats_;
   msg::PlantState state_;
-  mutable std::uint64_t recorded_ = 0;  // steps 0..recorded_-1 are complete
+  std::uint64_t recorded_ = 0;  // steps 0..recorded_-1 are complete
 };
 
 }  // namespace

@@ -63,8 +63,6 @@ int main(int argc, char** argv) {
       return 1;
     }
     long sent[8] = {};
-    const char* kinds[8] = {"wrong_run",  "joint",  "non_finite",       "non_finite",
-                            "over_limit", "future", "stale_or_foreign", "joint"};
     msg::JointCommand c;
     c.controller_run_id(0xbad);
     for (long i = 0; i < count && !stop_requested(); ++i) {
@@ -114,7 +112,6 @@ int main(int argc, char** argv) {
         "{\"wrong_run\": %ld, \"joint\": %ld, \"non_finite\": %ld, \"over_limit\": %ld, "
         "\"future\": %ld, \"stale_or_foreign\": %ld, \"total\": %ld}\n",
         by[0], by[1], by[2], by[3], by[4], by[5], count);
-    (void)kinds;
     return 0;
   });
 }
