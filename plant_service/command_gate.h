@@ -7,7 +7,8 @@
 // limit (the scenario's, else kHardTorqueLimit), for the right step (lockstep: the step the plant
 // waits for; freerun: not newer than the plant's step, not older than the joint's last applied
 // one), and from the writer that owns the joint: the writer of the joint's first accepted
-// command owns it for the rest of the run (the equivalent of EXCLUSIVE ownership).
+// command owns it until the joint is declared lost (release(); the equivalent of EXCLUSIVE
+// ownership).
 #pragma once
 
 #include <array>
@@ -42,6 +43,10 @@ class CommandGate {
   // writer becomes (or stays) the joint's owner and the step its last applied one.
   Rejection check(std::uint64_t run_id, int joint, std::uint64_t step, double torque,
                   std::uint64_t writer, std::uint64_t k);
+
+  // Joint `joint` (1-based) lost its controller: the next valid writer may own it (the writer of
+  // a restarted controller), as EXCLUSIVE ownership passes on when the owner's liveliness lapses.
+  void release(int joint) { owned_[static_cast<std::size_t>(joint - 1)] = false; }
 
   std::uint64_t count(Rejection r) const { return counts_[static_cast<std::size_t>(r)]; }
   std::uint64_t total() const;

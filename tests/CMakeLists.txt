@@ -36,6 +36,8 @@ armloop_test(dds_topics_test SOURCES common/dds_topics_test.cc DEPS armloop::dds
              LABELS unit)
 armloop_test(command_gate_test SOURCES plant_service/command_gate_test.cc
              DEPS armloop::plant_core LABELS unit)
+armloop_test(safe_hold_test SOURCES plant_service/safe_hold_test.cc
+             DEPS armloop::plant_core LABELS unit)
 armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
              DEPS armloop::plant_node LABELS unit)
 
