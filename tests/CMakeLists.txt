@@ -68,6 +68,8 @@ armloop_test(neuro_pid_test SOURCES controller_service/neuro_pid_test.cc
              DEPS armloop::controller_core LABELS unit)
 armloop_test(fixed_pid_test SOURCES controller_service/fixed_pid_test.cc
              DEPS armloop::controller_core LABELS unit)
+armloop_test(state_archive_test SOURCES controller_service/state_archive_test.cc
+             DEPS armloop::controller_core LABELS unit)
 armloop_test(computed_torque_test SOURCES controller_service/computed_torque_test.cc
              DEPS armloop::controller_core LABELS unit)
 
@@ -146,3 +148,4 @@ set_tests_properties(distributed_freerun distributed_missing_controller
                      PROPERTIES LABELS "distributed" TIMEOUT 120)
 # It compares /dev/shm before and after: nothing else may run meanwhile.
 set_tests_properties(distributed_sigint PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)
+add_subdirectory(hosts)
