@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <random>
+
 #include "common/dds_topics.h"
 
 namespace armloop::dds {
@@ -22,6 +24,8 @@ StatusPublisher::StatusPublisher(Participant& participant, const std::string& na
       name_(name),
       host_(hostname()),
       started_(std::chrono::steady_clock::now()) {
+  std::random_device rd;
+  instance_ = ((static_cast<std::uint64_t>(rd()) << 32) ^ rd()) & ((1ULL << 52) - 1);
   publish(msg::PARTICIPANT_STARTING, 0);
 }
 
@@ -36,6 +40,7 @@ void StatusPublisher::publish(msg::ParticipantState state, std::uint64_t run_id,
   s.state(state);
   s.host(host_.substr(0, 64));
   s.pid(static_cast<std::uint32_t>(getpid()));
+  s.instance(instance_);
   s.startup_s(startup_s_);
   s.step(step);
   s.message(message.substr(0, 256));

@@ -19,6 +19,8 @@ class StatusPublisher {
   void publish(msg::ParticipantState state, std::uint64_t run_id, std::uint32_t step = 0,
                const std::string& message = "");
   const std::string& name() const { return name_; }
+  // Random per process start, < 2^52 (exact as a double): tells a restarted process apart.
+  std::uint64_t instance() const { return instance_; }
   // Waits (bounded) until every matched reader acknowledged the statuses: call before exiting, so
   // that the last status (DONE, FAILED) is not lost with the process.
   void flush(std::chrono::milliseconds timeout = std::chrono::milliseconds(2000));
@@ -29,6 +31,7 @@ class StatusPublisher {
   std::string host_;
   std::chrono::steady_clock::time_point started_;
   double startup_s_ = 0.0;
+  std::uint64_t instance_ = 0;
 };
 
 // Takes the next sample with valid data; false when none is left. Samples without data (an

@@ -4,6 +4,7 @@ armloop_library(controller_core
           computed_torque.cc
   HEADERS joint_controller.h pid_gains.h pid_law.h sliding_mode.h two_layer_network.h
           network_inputs.h neuro_pid_params.h neuro_pid.h fixed_pid.h computed_torque.h
+          state_archive.h
   PUBLIC_DEPS armloop::common armloop::plant_core)
 
 # One joint's controller as a DDS participant (thin adapter over controller_core).

@@ -5,10 +5,11 @@
 #include "controller_service/joint_controller.h"
 #include "controller_service/pid_gains.h"
 #include "controller_service/pid_law.h"
+#include "controller_service/state_archive.h"
 
 namespace armloop::controller {
 
-class FixedPid final : public JointController {
+class FixedPid final : public StatefulController<FixedPid> {
  public:
   // Throws ConfigError if a gain is not finite.
   explicit FixedPid(const PidGains& gains);
@@ -17,6 +18,14 @@ class FixedPid final : public JointController {
   std::uint64_t guard_events() const override { return guard_events_; }
 
  private:
+  friend class StatefulController<FixedPid>;
+  template <class Self, class A>
+  static void visit_state(Self& s, A& a) {
+    PidLaw::visit_state(s.pid_, a);
+    a(s.last_u_);
+    a(s.guard_events_);
+  }
+
   PidGains gains_;
   PidLaw pid_;
   double last_u_ = 0.0;

@@ -54,6 +54,17 @@ class JointController {
   virtual std::string name() const = 0;
   // Number of steps on which a NaN/Inf guard fired (0 for a healthy run).
   virtual std::uint64_t guard_events() const { return 0; }
+
+  // Checkpoint and resume (docs/faults.md): the whole state — learned weights, gains, delay
+  // lines, PID memory — as state_size() doubles. save_state never allocates (a snapshot may be
+  // taken between steps); restore_state takes the same layout back, and returns false (changing
+  // nothing) if the size does not match or a value is not finite. A stateless controller has 0.
+  virtual std::size_t state_size() const { return 0; }
+  virtual void save_state(double* out) const { (void)out; }
+  virtual bool restore_state(const double* in, std::size_t size) {
+    (void)in;
+    return size == 0;
+  }
 };
 
 }  // namespace armloop::controller

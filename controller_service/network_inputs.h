@@ -54,6 +54,14 @@ class JointHistory {
   std::array<double, DelayOrders::kDepth>& u_lags() { return u_; }
   bool started() const { return started_; }
   void mark_started() { started_ = true; }
+  // Checkpoint fields (state_archive.h).
+  template <class Self, class A>
+  static void visit_state(Self& s, A& a) {
+    a(s.started_);
+    a(s.q_);
+    a(s.qdot_);
+    a(s.u_);
+  }
 
  private:
   bool started_ = false;

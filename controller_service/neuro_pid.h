@@ -24,13 +24,14 @@
 #include "controller_service/neuro_pid_params.h"
 #include "controller_service/pid_law.h"
 #include "controller_service/sliding_mode.h"
+#include "controller_service/state_archive.h"
 #include "controller_service/two_layer_network.h"
 
 namespace armloop::controller {
 
 inline constexpr int kHiddenUnits = 10;  // S1 = 10, section V
 
-class NeuroPid final : public JointController {
+class NeuroPid final : public StatefulController<NeuroPid> {
  public:
   using PhiNet = TwoLayerNetwork<DelayOrders::kPhiInputs, kHiddenUnits>;
   using PsiNet = TwoLayerNetwork<DelayOrders::kPsiInputs, kHiddenUnits>;
@@ -65,6 +66,32 @@ class NeuroPid final : public JointController {
   const SignalScales& scales() const { return scales_; }
 
  private:
+  friend class StatefulController<NeuroPid>;
+  // Everything that evolves, for checkpoint and resume (state_archive.h).
+  template <class Self, class A>
+  static void visit_state(Self& s, A& a) {
+    a(s.learned_.phi.w1);
+    a(s.learned_.phi.w2);
+    a(s.learned_.psi.w1);
+    a(s.learned_.psi.w2);
+    a(s.learned_.gains);
+    a(s.learned_.theta);
+    JointHistory::visit_state(s.history_, a);
+    PidLaw::visit_state(s.pid_, a);
+    SlidingSurface::visit_state(s.surface_m_, a);
+    SlidingSurface::visit_state(s.surface_h_, a);
+    SlidingSurface::visit_state(s.surface_c_, a);
+    a(s.a_phi_);
+    a(s.a_psi_);
+    a(s.f_phi_);
+    a(s.f_psi_);
+    a(s.q_hat_prev_);
+    a(s.has_prediction_);
+    a(s.adapting_);
+    a(s.last_u_);
+    a(s.guard_events_);
+  }
+
   void learn_model(double e_m);
   void adapt_gains(double e_u_star_units, const PidLaw::Regressor& h);
   bool stop_rule_allows(double tracking_next, double error, double e_m) const;

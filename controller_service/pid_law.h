@@ -37,6 +37,14 @@ class PidLaw {
     previous_error_ = previous_error;
     started_ = true;
   }
+  // Checkpoint fields (state_archive.h).
+  template <class Self, class A>
+  static void visit_state(Self& s, A& a) {
+    a(s.started_);
+    a(s.sum_);
+    a(s.previous_error_);
+    a(s.h_);
+  }
 
  private:
   bool started_ = false;

@@ -38,6 +38,13 @@ class SlidingSurface {
     has_previous_ = false;
     value_ = 0.0;
   }
+  // Checkpoint fields (state_archive.h).
+  template <class Self, class A>
+  static void visit_state(Self& s, A& a) {
+    a(s.has_previous_);
+    a(s.previous_);
+    a(s.value_);
+  }
 
  private:
   double lambda_, dt_;

@@ -19,6 +19,7 @@
 #include "plant_service/command_gate.h"
 #include "plant_service/loop_statistics.h"
 #include "plant_service/plant.h"
+#include "plant_service/safe_hold.h"
 #include "plant_service/sensor.h"
 #include "supervisor/loop_parts.h"
 #include "supervisor/scenario_channel.h"
@@ -55,6 +56,11 @@ class PlantRun {
         plant_(cfg_.arm, cfg_.q0, cfg_.qdot0, cfg_.initial_payload_kg),
         sensor_({cfg_.measurement.q_noise_rad, cfg_.measurement.qdot_noise_rad_s,
                  cfg_.measurement.q_quantum_rad, cfg_.seed}),
+        hold_(cfg_.faults.safe_hold, n_, freerun_),
+        loss_timeout_(
+            cfg_.faults.lockstep_timeout_s
+                ? std::chrono::milliseconds(std::llround(*cfg_.faults.lockstep_timeout_s * 1000.0))
+                : options.hard_timeout),
         stats_(cfg_.steps, n_) {
     state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_writer_qos());
@@ -70,6 +76,8 @@ class PlantRun {
                               dds::event_reader_qos());
     stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                               dds::loop_writer_qos());
+    status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
+                               dds::status_reader_qos());
     std::random_device rd;
     state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
     gate_ = std::make_unique<CommandGate>(n_, run_id_, cfg_.torque_limit, freerun_);
@@ -107,6 +115,11 @@ class PlantRun {
       return fail(stop_requested() ? "stopped before the run started"
                                    : "no run start from the supervisor");
     }
+    if (joined_late_) {
+      return fail("run " + std::to_string(run_id_) +
+                  " is under way with another plant process: a plant cannot join a run mid-way "
+                  "(the arm's state went with the old one); start a new run");
+    }
     status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
     const int rc = freerun_ ? loop_freerun() : loop_lockstep();
     if (rc != 0) return rc;
@@ -136,7 +149,11 @@ class PlantRun {
     msg::ScenarioEvent e;
     while (dds::take_valid(event_reader_, e)) {
       if (e.run_id() != run_id_) continue;
-      if (e.kind() == msg::EVENT_RUN_START) started_ = true;
+      if (e.kind() == msg::EVENT_RUN_START) {
+        started_ = true;
+        // Started with another plant process: this one was started again mid-run.
+        if (e.value() != static_cast<double>(status_.instance())) joined_late_ = true;
+      }
       if (e.kind() == msg::EVENT_PAYLOAD_MASS) pending_.push_back(e);
     }
     return started_;
@@ -173,7 +190,11 @@ class PlantRun {
       state_.q_true()[static_cast<std::size_t>(i)] = s.q[i];
       state_.qdot_true()[static_cast<std::size_t>(i)] = s.qdot[i];
       state_.torque_prev()[static_cast<std::size_t>(i)] = k == 0 ? 0.0 : tau_[i];
+      state_.last_command_step()[static_cast<std::size_t>(i)] =
+          static_cast<std::uint32_t>(hold_.last_command_step(i));
     }
+    state_.safe_hold_mask(k == 0 ? 0u : hold_.hold_mask());
+    state_.lost_mask(k == 0 ? 0u : hold_.lost_mask());
     state_.payload_mass(s.payload_kg);
     state_writer_->write(&state_);
   }
@@ -209,7 +230,7 @@ class PlantRun {
         continue;
       }
       const int j = command_.joint() - 1;
-      tau_[j] = command_.torque();
+      hold_.command(j, step, command_.torque());
       if (step == k) {
         have_mask |= 1u << j;
         stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
@@ -226,24 +247,43 @@ class PlantRun {
       const auto start = Clock::now();
       drain_events();
       apply_events(k_);
+      if (const std::string why = watch_peers(); !why.empty()) return fail(why);
       publish_step(k_);
+      // Wait for every joint that is live, or lost with its controller back (rejoining).
+      const std::uint32_t expected = (all & ~hold_.lost_mask()) | rejoining_;
       std::uint32_t have = 0;
       auto waited = Clock::duration::zero();
+      auto republished = start;
       bool warned = false;
-      while (have != all) {
+      while ((have & expected) != expected) {
         take_commands(k_, have);
-        if (have == all) break;
+        if ((have & expected) == expected) break;
         if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
-        waited = Clock::now() - start;
-        if (waited > options_.hard_timeout) {
-          std::string missing;
-          for (int i = 0; i < n_; ++i) {
-            if (!(have & (1u << i)))
-              missing += (missing.empty() ? "" : ", ") + std::to_string(i + 1);
+        const auto now = Clock::now();
+        waited = now - start;
+        if (waited > loss_timeout_) {
+          const std::uint32_t missing = expected & ~have;
+          if (cfg_.faults.safe_hold.end_run_on_loss) {
+            return fail("no command from joint " + joints_of(missing) + " for step " +
+                        std::to_string(k_) + " within " + std::to_string(loss_timeout_.count()) +
+                        " ms (faults.on_loss: end)");
           }
-          return fail("no command from joint " + missing + " for step " + std::to_string(k_) +
-                      " within the hard timeout of " +
-                      std::to_string(options_.hard_timeout.count()) + " ms");
+          for (int i = 0; i < n_; ++i) {
+            if (!(missing & (1u << i))) continue;
+            if (rejoining_ & (1u << i)) {
+              spdlog::warn("plant: joint {}: its restarted controller did not answer step {}",
+                           i + 1, k_);
+            } else {
+              hold_.lose(i, k_);
+            }
+          }
+          rejoining_ &= ~missing;
+          break;
+        }
+        // A restarted controller may have matched after state k went out: send it again.
+        if (rejoining_ && now - republished > std::chrono::milliseconds(20)) {
+          republish_joint_states(rejoining_ & ~have);
+          republished = now;
         }
         if (!warned && waited > options_.soft_timeout) {
           warned = true;
@@ -253,11 +293,94 @@ class PlantRun {
         }
         command_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(1)));
       }
-      plant_.step(tau_);
+      rejoining_ &= ~have;
+      advance(k_);
       stats_.add_step(Clock::now());
       if (stats_.window_due()) publish_statistics(false);
     }
     return 0;
+  }
+
+  // Safe hold and the RK4 step: the torque for [t_k, t_k+1) per joint (safe_hold.h), logged
+  // when a joint changes mode; a lost joint's ownership is released for its next controller.
+  void advance(std::uint64_t k) {
+    const std::uint32_t changed = hold_.apply(k, plant_.state().qdot, tau_);
+    if (changed != 0) report_transitions(changed, k);
+    plant_.step(tau_);
+  }
+
+  void report_transitions(std::uint32_t changed, std::uint64_t k) {
+    for (int i = 0; i < n_; ++i) {
+      if (!(changed & (1u << i))) continue;
+      switch (hold_.mode(i)) {
+        case JointMode::kLost:
+          gate_->release(i + 1);
+          spdlog::warn("plant: joint {} lost at step {} (newest command for step {}): {} applied",
+                       i + 1, k, hold_.last_command_step(i),
+                       fallback_name(cfg_.faults.safe_hold.fallback));
+          break;
+        case JointMode::kHandover:
+          spdlog::warn("plant: joint {}: controller back at step {}, ramping over {} steps", i + 1,
+                       k, cfg_.faults.safe_hold.ramp_steps);
+          break;
+        case JointMode::kLive:
+          spdlog::info("plant: joint {}: controller in charge again from step {}", i + 1, k);
+          break;
+      }
+    }
+  }
+
+  static std::string joints_of(std::uint32_t mask) {
+    std::string out;
+    for (int i = 0; i < 32; ++i) {
+      if (mask & (1u << i)) out += (out.empty() ? "" : ", ") + std::to_string(i + 1);
+    }
+    return out;
+  }
+
+  void republish_joint_states(std::uint32_t mask) {
+    for (int i = 0; i < n_; ++i) {
+      if (!(mask & (1u << i))) continue;
+      joint_.joint(static_cast<std::uint16_t>(i + 1));
+      joint_.run_id(run_id_);
+      joint_.step(static_cast<std::uint32_t>(k_));
+      joint_.q(q_meas_[i]);
+      joint_.qdot(qdot_meas_[i]);
+      joint_writer_->write(&joint_);
+    }
+  }
+
+  // Status of the others: the supervisor gone ends the run (nothing would record it); a lost
+  // joint's controller that reports READY again is rejoining (lockstep waits for it). Returns
+  // why the run must end, or "".
+  std::string watch_peers() {
+    fdds::SampleInfo info;
+    while (status_reader_->take_next_sample(&peer_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) {
+        if (info.instance_state == fdds::ALIVE_INSTANCE_STATE) continue;
+        msg::ParticipantStatus key;
+        status_reader_->get_key_value(&key, info.instance_handle);
+        if (key.participant() == "supervisor") {
+          return "the supervisor vanished at step " + std::to_string(k_) +
+                 ": run ended (a real drive would brake here)";
+        }
+        continue;
+      }
+      if (peer_.run_id() != run_id_) continue;
+      const std::string who = peer_.participant().to_string();
+      if (who.rfind("controller-", 0) == 0 && peer_.state() == msg::PARTICIPANT_READY) {
+        const int j = std::atoi(who.c_str() + 11) - 1;
+        if (j >= 0 && j < n_ && hold_.mode(j) == JointMode::kLost) {
+          rejoining_ |= 1u << j;
+          spdlog::info("plant: step {}: controller of joint {} is back (pid {})", k_, j + 1,
+                       peer_.pid());
+        }
+      }
+      if (who == "supervisor" && peer_.state() == msg::PARTICIPANT_FAILED) {
+        return "the supervisor failed: " + peer_.message().to_string();
+      }
+    }
+    return "";
   }
 
   int loop_freerun() {
@@ -269,6 +392,9 @@ class PlantRun {
       if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
       drain_events();
       apply_events(k_);
+      if ((k_ & 63u) == 0) {  // the others' status, every 64 periods (128 ms at 500 Hz)
+        if (const std::string why = watch_peers(); !why.empty()) return fail(why);
+      }
       publish_step(k_);
       // Sleep to the end of the period (absolute: no drift), then apply the newest commands.
       next.tv_nsec += static_cast<long>(p.count());
@@ -284,7 +410,7 @@ class PlantRun {
       if (late_ns > p.count() / 2) stats_.add_missed_deadline();
       std::uint32_t have = 0;
       take_commands(k_, have);
-      plant_.step(tau_);
+      advance(k_);
       stats_.add_step(Clock::now());
       if (stats_.window_due()) publish_statistics(false);
     }
@@ -314,14 +440,20 @@ class PlantRun {
   int n_;
   Plant plant_;
   Sensor sensor_;
+  SafeHold hold_;
+  std::chrono::milliseconds loss_timeout_;  // lockstep: a joint this late is lost
+  std::uint32_t rejoining_ = 0;             // lockstep: lost joints whose controller is back
   LoopStatisticsAccumulator stats_;
   fdds::DataWriter* state_writer_ = nullptr;
   fdds::DataWriter* joint_writer_ = nullptr;
   fdds::DataWriter* stats_writer_ = nullptr;
   fdds::DataReader* command_reader_ = nullptr;
   fdds::DataReader* event_reader_ = nullptr;
+  fdds::DataReader* status_reader_ = nullptr;
+  msg::ParticipantStatus peer_;
   int centralized_ = 0;
   bool started_ = false;
+  bool joined_late_ = false;
   std::vector<msg::ScenarioEvent> pending_;
   std::uint64_t k_ = 0;
   JointVector q_meas_, qdot_meas_, tau_;

@@ -425,7 +425,148 @@ RunConfig resolve_scenario(const pb::Scenario& s, const std::string& base_dir,
   r.check(std::isfinite(m.q_quantum_rad()) && m.q_quantum_rad() >= 0.0, m, "q_quantum_rad",
           "measurement.q_quantum_rad", "must be >= 0, got " + Resolver::num(m.q_quantum_rad()));
   cfg.measurement = {m.q_noise_rad(), m.qdot_noise_rad_s(), m.q_quantum_rad()};
+
+  // --- faults ------------------------------------------------------------------------------
+  const pb::Faults& f = s.faults();
+  plant::SafeHoldParams& hold = cfg.faults.safe_hold;
+  if (f.fallback().empty() || f.fallback() == "brake") {
+    hold.fallback = plant::Fallback::kBrake;
+  } else if (f.fallback() == "hold") {
+    hold.fallback = plant::Fallback::kHold;
+  } else if (f.fallback() == "zero") {
+    hold.fallback = plant::Fallback::kZero;
+  } else {
+    r.fail(f, "fallback", -1, "faults.fallback",
+           "unknown fallback '" + f.fallback() + "' (brake, hold or zero)");
+  }
+  hold.brake_damping = JointVector::Zero(n);
+  r.check(f.brake_damping_size() == 0 || f.brake_damping_size() == n, f, "brake_damping",
+          "faults.brake_damping",
+          "one value per joint (" + std::to_string(n) + "), got " +
+              std::to_string(f.brake_damping_size()));
+  for (int j = 0; j < n; ++j) {
+    // Default: the damping of a 10 rad/s pole pair on the joint's nominal inertia.
+    const double kd =
+        f.brake_damping_size() == n ? f.brake_damping(j) : 2.0 * default_inertia(j) * 10.0;
+    r.check(std::isfinite(kd) && kd >= 0.0, f, "brake_damping", "faults.brake_damping",
+            "must be >= 0 N·m·s/rad, got " + Resolver::num(kd), j);
+    hold.brake_damping[j] = kd;
+  }
+  const auto steps_of = [&](double seconds) {
+    return static_cast<std::uint64_t>(std::llround(seconds / dt));
+  };
+  const double hold_max_s = f.has_hold_max_s() ? f.hold_max_s() : 0.5;
+  r.check(std::isfinite(hold_max_s) && hold_max_s >= 0.0 && hold_max_s <= 3600.0, f, "hold_max_s",
+          "faults.hold_max_s", "must be in [0, 3600] s, got " + Resolver::num(hold_max_s));
+  hold.hold_max_steps = steps_of(hold_max_s);
+  if (f.has_detect_periods()) {
+    r.check(f.detect_periods() >= 1 && f.detect_periods() <= 1000, f, "detect_periods",
+            "faults.detect_periods",
+            "must be in 1..1000, got " + std::to_string(f.detect_periods()));
+    hold.loss_after_steps = f.detect_periods();
+  }
+  if (f.has_ramp_steps()) {
+    r.check(f.ramp_steps() <= 100000, f, "ramp_steps", "faults.ramp_steps",
+            "must be <= 100000, got " + std::to_string(f.ramp_steps()));
+    hold.ramp_steps = f.ramp_steps();
+  }
+  hold.torque_limit = cfg.torque_limit.value_or(1e6);
+  if (f.on_loss().empty() || f.on_loss() == "hold") {
+    hold.end_run_on_loss = false;
+  } else if (f.on_loss() == "end") {
+    hold.end_run_on_loss = true;
+  } else {
+    r.fail(f, "on_loss", -1, "faults.on_loss",
+           "unknown policy '" + f.on_loss() + "' (hold or end)");
+  }
+  if (f.has_lockstep_timeout_s()) {
+    r.check(finite_positive(f.lockstep_timeout_s()) && f.lockstep_timeout_s() <= 600.0, f,
+            "lockstep_timeout_s", "faults.lockstep_timeout_s",
+            "must be in (0, 600] s, got " + Resolver::num(f.lockstep_timeout_s()));
+    cfg.faults.lockstep_timeout_s = f.lockstep_timeout_s();
+  }
+  if (f.has_checkpoint_period_s()) {
+    r.check(finite_positive(f.checkpoint_period_s()) && steps_of(f.checkpoint_period_s()) >= 1, f,
+            "checkpoint_period_s", "faults.checkpoint_period_s",
+            "must be at least one step, got " + Resolver::num(f.checkpoint_period_s()));
+    cfg.faults.checkpoint_period_steps = steps_of(f.checkpoint_period_s());
+  } else {
+    cfg.faults.checkpoint_period_steps = std::max<std::uint64_t>(1, steps_of(0.5));
+  }
+  for (int i = 0; i < f.script_size(); ++i) {
+    const pb::Fault& x = f.script(i);
+    const std::string p = "faults.script[" + std::to_string(i) + "]";
+    FaultSpec fs;
+    r.check(std::isfinite(x.t_s()) && x.t_s() >= 0.0 && x.t_s() < s.duration_s(), f, "script",
+            p + ".t_s", "must be in [0, duration_s), got " + Resolver::num(x.t_s()), i);
+    fs.t_s = x.t_s();
+    fs.step = steps_of(x.t_s());
+    r.check(x.joint() >= 1 && x.joint() <= static_cast<unsigned>(n), f, "script", p + ".joint",
+            "must be 1.." + std::to_string(n) + ", got " + std::to_string(x.joint()), i);
+    fs.joint = static_cast<int>(x.joint());
+    switch (x.action_case()) {
+      case pb::Fault::kKillController:
+        fs.kind = FaultSpec::Kind::kKillController;
+        if (x.kill_controller().has_restart_after_s()) {
+          const double ra = x.kill_controller().restart_after_s();
+          r.check(std::isfinite(ra) && ra >= 0.0 && ra <= 600.0, f, "script",
+                  p + ".kill_controller.restart_after_s",
+                  "must be in [0, 600] s, got " + Resolver::num(ra), i);
+          fs.restart_after_s = ra;
+        }
+        break;
+      case pb::Fault::kDropCommands:
+      case pb::Fault::kDelayCommands: {
+        const bool drop = x.action_case() == pb::Fault::kDropCommands;
+        const pb::CommandWindow& w = drop ? x.drop_commands() : x.delay_commands();
+        const std::string wp = p + (drop ? ".drop_commands" : ".delay_commands");
+        fs.kind = drop ? FaultSpec::Kind::kDropCommands : FaultSpec::Kind::kDelayCommands;
+        r.check(finite_positive(w.duration_s()) && w.duration_s() <= s.duration_s(), f, "script",
+                wp + ".duration_s",
+                "must be in (0, duration_s], got " + Resolver::num(w.duration_s()), i);
+        fs.window_steps = std::max<std::uint64_t>(1, steps_of(w.duration_s()));
+        if (drop) {
+          r.check(w.delay_s() == 0.0, f, "script", wp + ".delay_s", "only for delay_commands", i);
+        } else {
+          r.check(finite_positive(w.delay_s()) && steps_of(w.delay_s()) >= 1 &&
+                      steps_of(w.delay_s()) <= kMaxCommandDelaySteps,
+                  f, "script", wp + ".delay_s",
+                  "must be 1.." + std::to_string(kMaxCommandDelaySteps) + " steps, got " +
+                      Resolver::num(w.delay_s()) + " s",
+                  i);
+          fs.delay_steps = steps_of(w.delay_s());
+        }
+        break;
+      }
+      case pb::Fault::kCorruptCommands:
+        fs.kind = FaultSpec::Kind::kCorruptCommands;
+        fs.count = x.corrupt_commands().count() == 0 ? 1000 : x.corrupt_commands().count();
+        r.check(fs.count <= 1000000, f, "script", p + ".corrupt_commands.count",
+                "at most 10^6, got " + std::to_string(fs.count), i);
+        break;
+      case pb::Fault::ACTION_NOT_SET:
+        r.fail(f, "script", i, p,
+               "no action (kill_controller, drop_commands, delay_commands or corrupt_commands)");
+    }
+    cfg.faults.script.push_back(fs);
+  }
+  std::stable_sort(cfg.faults.script.begin(), cfg.faults.script.end(),
+                   [](const FaultSpec& a, const FaultSpec& b) { return a.step < b.step; });
   return cfg;
+}
+
+const char* FaultSpec::name() const {
+  switch (kind) {
+    case Kind::kKillController:
+      return "kill_controller";
+    case Kind::kDropCommands:
+      return "drop_commands";
+    case Kind::kDelayCommands:
+      return "delay_commands";
+    case Kind::kCorruptCommands:
+      return "corrupt_commands";
+  }
+  return "?";
 }
 
 }  // namespace armloop::supervisor

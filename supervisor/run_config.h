@@ -14,6 +14,7 @@
 #include "controller_service/pid_gains.h"
 #include "idl/scenario.pb.h"
 #include "plant_service/arm_params.h"
+#include "plant_service/safe_hold.h"
 #include "supervisor/reference.h"
 
 namespace armloop::supervisor {
@@ -45,6 +46,34 @@ struct MeasurementSpec {
   bool any() const { return q_noise_rad > 0 || qdot_noise_rad_s > 0 || q_quantum_rad > 0; }
 };
 
+// delay_commands holds at most this many steps of commands (a fixed ring in the controller).
+inline constexpr std::uint64_t kMaxCommandDelaySteps = 256;
+
+// A scripted fault (scenario `faults.script`), resolved to steps.
+struct FaultSpec {
+  enum class Kind { kKillController, kDropCommands, kDelayCommands, kCorruptCommands };
+  Kind kind = Kind::kKillController;
+  std::uint64_t step = 0;  // when it happens: round(t_s / dt)
+  double t_s = 0.0;
+  int joint = 1;                          // 1-based
+  std::optional<double> restart_after_s;  // kill: restart after this long (none: never)
+  std::uint64_t window_steps = 0;         // drop/delay: the window's length
+  std::uint64_t delay_steps = 0;          // delay: how many steps late each command goes
+  std::uint32_t count = 0;                // corrupt: how many bad commands
+  const char* name() const;               // "kill_controller", "drop_commands", ...
+};
+
+// What the plant does on a lost joint, and what is scripted (docs/faults.md).
+struct FaultConfig {
+  plant::SafeHoldParams safe_hold;              // fallback, damping, detection, ramp
+  std::optional<double> lockstep_timeout_s;     // else the plant's --hard-timeout
+  std::uint64_t checkpoint_period_steps = 250;  // 0.5 s at dt = 2 ms
+  std::vector<FaultSpec> script;                // sorted by step
+  // True when a controller may be killed: the supervisor then takes a lost controller as a
+  // fault to record, not a failed run.
+  bool tolerates_loss() const { return !safe_hold.end_run_on_loss; }
+};
+
 struct RunConfig {
   std::string name;
   std::string description;
@@ -60,6 +89,7 @@ struct RunConfig {
   double settle_band_rad = 0.01;
   std::optional<double> torque_limit;
   MeasurementSpec measurement;
+  FaultConfig faults;
 
   int joint_count() const { return arm.joint_count(); }
   double dt() const { return arm.dt; }

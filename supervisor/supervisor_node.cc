@@ -133,7 +133,10 @@ class SupervisorRun {
       publish_event(msg::EVENT_PAYLOAD_MASS, e.step, e.value);
       events_.push_back({e.step, static_cast<double>(e.step) * cfg_.dt(), "payload", e.value, 0});
     }
-    publish_event(msg::EVENT_RUN_START, 0, 0.0);
+    // The plant it starts with: a plant process started again later refuses to join.
+    const auto plant = peers_.find("plant");
+    publish_event(msg::EVENT_RUN_START, 0,
+                  plant == peers_.end() ? 0.0 : static_cast<double>(plant->second.last.instance()));
   }
 
   // Takes status samples; records who is where, and who vanished (liveliness lost).

@@ -68,6 +68,8 @@ armloop_test(neuro_pid_test SOURCES controller_service/neuro_pid_test.cc
              DEPS armloop::controller_core LABELS unit)
 armloop_test(fixed_pid_test SOURCES controller_service/fixed_pid_test.cc
              DEPS armloop::controller_core LABELS unit)
+armloop_test(state_archive_test SOURCES controller_service/state_archive_test.cc
+             DEPS armloop::controller_core LABELS unit)
 armloop_test(computed_torque_test SOURCES controller_service/computed_torque_test.cc
              DEPS armloop::controller_core LABELS unit)
 
