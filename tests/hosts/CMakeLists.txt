@@ -14,3 +14,8 @@ set(hosts_tests hosts_lockstep_identity_multicast hosts_lockstep_identity_discov
     hosts_freerun hosts_link_down hosts_rate_limit)
 set_tests_properties(${hosts_tests} PROPERTIES LABELS "hosts;distributed" TIMEOUT 240
                      RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# DDS Security (scripts/make-pki, the secure profile): a secured run's record, the capture, intruders.
+add_test(NAME hosts_secure COMMAND ${hosts_test} secure 85)
+add_test(NAME hosts_secure_intruder COMMAND ${hosts_test} intruder 86)
+set_tests_properties(hosts_secure hosts_secure_intruder PROPERTIES LABELS "hosts;distributed;security"
+                     TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

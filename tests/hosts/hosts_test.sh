@@ -106,6 +106,49 @@ wait_for_log() {
   return 1
 }
 
+
+# Security: the PKI of this test, and each host's own identity (scripts/make-pki's per-participant
+# secure.xml).
+secure_profiles() {
+  "$src/scripts/make-pki" "$tmp/pki" --joints 2 > /dev/null
+  profile_of() {
+    case $1 in
+      sup) echo "$tmp/pki/supervisor/secure.xml" ;;
+      plant) echo "$tmp/pki/plant/secure.xml" ;;
+      c*) echo "$tmp/pki/controller-${1#c}/secure.xml" ;;
+    esac
+  }
+}
+# capture_start NAME / capture_stop: tcpdump on the bridge (every frame between the hosts).
+capture_pid=""
+capture_start() {
+  host_run br 120 "$tmp/tcpdump-$1.log" /usr/bin/tcpdump -i br0 -U -n -s 0 -w "$tmp/$1.pcap" udp
+  capture_pid=$host_last_pid
+  wait_for_log "$tmp/tcpdump-$1.log" "listening on" 10 || fail "tcpdump did not start"
+}
+capture_stop() {
+  sleep 0.2
+  kill -TERM "$capture_pid" 2> /dev/null || true
+  wait "$capture_pid" || true
+}
+# torque_hits RECORD_DIR PCAP: how many of joint 1's first 200 nonzero torques u1 (the bytes of
+# the double, little-endian, as CDR carries JointCommand.torque here) occur in the capture.
+torque_hits() {
+  "$py_" - "$1/record.csv" "$2" << 'PY'
+import csv, struct, sys
+rows = csv.DictReader(open(sys.argv[1]))
+values = []
+for r in rows:
+    u = float(r["u1"])
+    if u != 0.0 and u not in values:
+        values.append(u)
+    if len(values) == 200:
+        break
+data = open(sys.argv[2], "rb").read()
+print(sum(1 for u in values if struct.pack("<d", u) in data), len(values), len(data))
+PY
+}
+
 case $case_name in
   identity)
     discovery=$1
@@ -210,6 +253,85 @@ PY
     drops=$(tc -n "$(hosts_ns_of c1)" -s qdisc show dev "$dev" | grep -o 'dropped [0-9]*' | head -1)
     log "controller 1's link at $rate (tbf, both directions): record identical to in-process;" \
       "$(summary "$j" "'%.0f steps/s, latency p50 %.0f us p99 %.0f us' % (d['timing']['steps_per_second'], d['timing']['latency_us']['p50'], d['timing']['latency_us']['p99'])"); tbf $drops"
+    ;;
+  secure)
+    scenario="$scen/payload.textproto"
+    hosts_up "$domain" 2
+    inprocess "$scenario" "$tmp/ref"
+    capture_start plain
+    bench_start lockstep "$scenario" "$tmp/plain"
+    bench_wait || fail "unsecured run failed"
+    capture_stop
+    secure_profiles
+    capture_start secure
+    bench_start lockstep "$scenario" "$tmp/secure"
+    bench_wait || fail "secured run failed"
+    capture_stop
+    same_record "$tmp/ref" "$tmp/plain"
+    same_record "$tmp/plain" "$tmp/secure"
+    [[ $(summary "$tmp/secure/summary.json" "d['complete']") == True ]] || fail "secured run incomplete"
+    read -r hits_plain n bytes_plain <<< "$(torque_hits "$tmp/plain" "$tmp/plain.pcap")"
+    read -r hits_secure _ bytes_secure <<< "$(torque_hits "$tmp/secure" "$tmp/secure.pcap")"
+    [[ $hits_plain -ge $((n * 9 / 10)) ]] \
+      || fail "only $hits_plain of $n torque values in the unsecured capture: is it the right link?"
+    [[ $hits_secure -eq 0 ]] || fail "$hits_secure of $n torque values readable in the secured capture"
+    rate() { summary "$1/summary.json" "'%.0f steps/s, latency p50 %.0f us p99 %.0f us, wall %.1f s' % (d['timing']['steps_per_second'], d['timing']['latency_us']['p50'], d['timing']['latency_us']['p99'], d['timing']['wall_time_s'])"; }
+    log "secured record identical to unsecured and in-process"
+    log "torque bytes on the bridge: unsecured $hits_plain/$n ($bytes_plain B captured), secured $hits_secure/$n ($bytes_secure B)"
+    log "unsecured: $(rate "$tmp/plain")"
+    log "secured:   $(rate "$tmp/secure")"
+    ;;
+  intruder)
+    scenario="$src/tests/hosts/data/link-10s.textproto"
+    hosts_extra="x1 x2 x3"
+    hosts_up "$domain" 2
+    inprocess "$scenario" "$tmp/ref"
+    secure_profiles
+    "$src/scripts/make-pki" "$tmp/rogue" --joints 2 --name rogue > /dev/null
+    bench_start lockstep "$scenario" "$tmp/run"
+    wait_for_log "$tmp/supervisor.log" "step 500/5000" 90 || fail "the secured run did not reach step 500"
+    echo_pids=()
+    echo_on() {  # echo_on HOST NAME PROFILE: 3 s of joint commands and plant states seen
+      host_run "$1" 60 "$tmp/echo-$2-cmd.log" "$armloop" echo joint_command --duration-s 3 \
+        --domain "$domain" --profile "$3"
+      echo_pids+=("$host_last_pid")
+      host_run "$1" 60 "$tmp/echo-$2-state.log" "$armloop" echo plant_state --duration-s 3 \
+        --domain "$domain" --profile "$3"
+      echo_pids+=("$host_last_pid")
+    }
+    echo_on x1 none udp                                      # no security at all
+    echo_on x2 rogue "$tmp/rogue/monitor/secure.xml"         # a certificate of another CA
+    echo_on x3 monitor "$tmp/pki/monitor/secure.xml"         # the bench's read-only identity
+    # A participant without identity tries to write commands: it never gets the scenario.
+    host_run x1 60 "$tmp/inject-none.log" "$build/tests/armloop-test-injector" --domain "$domain" \
+      --profile udp --count 1000 --joint 2
+    inject_none=$host_last_pid
+    # The read-only identity may not create a command writer at all (local access control).
+    rc=0
+    ip netns exec "$(hosts_ns_of x3)" timeout 60 "$build/tests/armloop-test-injector" \
+      --domain "$domain" --profile "$tmp/pki/monitor/secure.xml" --count 10 --joint 2 \
+      > "$tmp/inject-monitor.log" 2>&1 || rc=$?
+    [[ $rc -ne 0 ]] || fail "the monitor identity wrote commands"
+    grep -q "cannot create a writer on armloop/joint_command" "$tmp/inject-monitor.log" \
+      || fail "monitor injector: $(tail -2 "$tmp/inject-monitor.log")"
+    for pid in "${echo_pids[@]}"; do wait "$pid" || fail "a watcher failed (exit $?)"; done
+    bench_wait || fail "the secured run failed with intruders around"
+    same_record "$tmp/ref" "$tmp/run"
+    count() { grep -c "$2" "$tmp/echo-$1.log" || true; }
+    n_mon=$(($(count monitor-cmd "^joint ") + $(count monitor-state "step")))
+    [[ $n_mon -gt 0 ]] || fail "the bench's monitor identity saw nothing: the probe is broken"
+    for who in none rogue; do
+      n=$(($(count "$who-cmd" "^joint ") + $(count "$who-state" "step")))
+      [[ $n -eq 0 ]] || fail "intruder ($who) received $n samples"
+    done
+    rc=0
+    wait "$inject_none" || rc=$?
+    [[ $rc -ne 0 ]] && grep -q "no scenario" "$tmp/inject-none.log" \
+      || fail "unauthenticated injector: exit $rc: $(tail -2 "$tmp/inject-none.log")"
+    log "secured run with intruders: record identical to in-process; samples received in 3 s:" \
+      "no identity 0, identity of another CA 0, the bench's monitor identity $n_mon"
+    log "unauthenticated injector: never got the scenario, wrote nothing; read-only identity:" \
+      "cannot create a command writer (access control)"
     ;;
   *)
     fail "unknown case"

@@ -5,7 +5,8 @@
 #                            (supervisor), each with one veth on a bridge that lives in a namespace
 #                            of its own (nothing is added to the root namespace); addresses
 #                            10.77.DOMAIN.0/24 that this file assigns: plant .1, supervisor .2,
-#                            controller i .(10+i); a multicast route on each host's veth; lo up.
+#                            controller i .(10+i), extra hosts xI (hosts_extra="x1 ...") .(100+I);
+#                            a multicast route on each host's veth; lo up.
 #   host_run HOST SECONDS LOG CMD...  runs CMD in HOST's namespace (host name HOST) under
 #                            `timeout`, in the background, output to LOG; its PID is in
 #                            host_last_pid and appended to hosts_pids.
@@ -22,10 +23,12 @@ hosts_joints=0
 
 hosts_ns_of() { echo "${hosts_prefix}-$1"; }  # HOST -> namespace name
 hosts_if_of() { echo "${hosts_prefix}$1"; }    # HOST -> its veth (<= 15 chars: al + pid + host)
+hosts_extra=""                                 # more hosts (x1, x2, ...: e.g. an intruder)
 hosts_addr_of() {                              # HOST -> its IPv4 address
   case $1 in
     plant) echo "10.77.$hosts_domain.1" ;;
     sup) echo "10.77.$hosts_domain.2" ;;
+    x*) echo "10.77.$hosts_domain.$((100 + ${1#x}))" ;;
     c*) echo "10.77.$hosts_domain.$((10 + ${1#c}))" ;;
     *) return 1 ;;
   esac
@@ -33,7 +36,7 @@ hosts_addr_of() {                              # HOST -> its IPv4 address
 hosts_list() {
   local h=(plant sup)
   for j in $(seq 1 "$hosts_joints"); do h+=("c$j"); done
-  echo "${h[@]}"
+  echo "${h[@]}" $hosts_extra
 }
 
 hosts_up() {

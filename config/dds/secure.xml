@@ -1,0 +1,67 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- DDS Security (authentication PKI-DH, access control, AES-GCM-GMAC encryption) over UDPv4 only,
+     simple discovery by multicast. For one armloop process per host: the host's identity is in
+     /etc/armloop/pki (what scripts/make-pki OUTDIR puts in OUTDIR/<participant>/; each of those
+     folders also holds this file with its own paths). docs/multi-host.md tells the set-up. -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>armloop_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="armloop">
+      <rtps>
+        <userTransports><transport_id>armloop_udp</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <propertiesPolicy>
+          <properties>
+            <property>
+              <name>dds.sec.auth.plugin</name>
+              <value>builtin.PKI-DH</value>
+            </property>
+            <property>
+              <name>dds.sec.auth.builtin.PKI-DH.identity_ca</name>
+              <value>file:///etc/armloop/pki/ca.cert.pem</value>
+            </property>
+            <property>
+              <name>dds.sec.auth.builtin.PKI-DH.identity_certificate</name>
+              <value>file:///etc/armloop/pki/identity.cert.pem</value>
+            </property>
+            <property>
+              <name>dds.sec.auth.builtin.PKI-DH.private_key</name>
+              <value>file:///etc/armloop/pki/identity.key.pem</value>
+            </property>
+            <property>
+              <name>dds.sec.access.plugin</name>
+              <value>builtin.Access-Permissions</value>
+            </property>
+            <property>
+              <name>dds.sec.access.builtin.Access-Permissions.permissions_ca</name>
+              <value>file:///etc/armloop/pki/ca.cert.pem</value>
+            </property>
+            <property>
+              <name>dds.sec.access.builtin.Access-Permissions.governance</name>
+              <value>file:///etc/armloop/pki/governance.p7s</value>
+            </property>
+            <property>
+              <name>dds.sec.access.builtin.Access-Permissions.permissions</name>
+              <value>file:///etc/armloop/pki/permissions.p7s</value>
+            </property>
+            <property>
+              <name>dds.sec.crypto.plugin</name>
+              <value>builtin.AES-GCM-GMAC</value>
+            </property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
