@@ -66,6 +66,19 @@ fdds::DataWriterQos loop_writer_qos() {
   return qos;
 }
 
+fdds::DataWriterQos joint_state_writer_qos() {
+  fdds::DataWriterQos qos = loop_writer_qos();
+  // Keep last, never blocking: a killed controller's reader stays matched until its participant's
+  // lease runs out, and a keep-all writer then fills and blocks the plant (measured: a 2 s stall
+  // and 1239 missed periods in a free run with one controller killed). Controllers take every
+  // state as it comes (lockstep waits for them anyway); 500 per joint is 1 s at 500 Hz.
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 500;
+  qos.resource_limits().max_samples_per_instance = 500;
+  qos.resource_limits().max_samples = 500 * 16;
+  return qos;
+}
+
 fdds::DataReaderQos loop_reader_qos(bool keep_all) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   reliable(qos);

@@ -19,6 +19,8 @@ inline constexpr const char* kJointStateTopic = "armloop/joint_state";   // Join
 inline constexpr const char* kCommandTopic = "armloop/joint_command";    // JointCommand
 inline constexpr const char* kDiagnosticsTopic = "armloop/diagnostics";  // ControllerDiagnostics
 inline constexpr const char* kCheckpointTopic = "armloop/checkpoint";    // JointCheckpoint
+// The supervisor's copy of each joint's latest checkpoint, which outlives the controller.
+inline constexpr const char* kCheckpointStoreTopic = "armloop/checkpoint_store";
 inline constexpr const char* kLoopStatisticsTopic = "armloop/loop_statistics";  // LoopStatistics
 
 // Liveliness lease of every status writer: a process gone for longer is reported by name.
@@ -36,6 +38,8 @@ fdds::DataReaderQos event_reader_qos();
 // otherwise the newest sample per instance.
 fdds::DataWriterQos loop_writer_qos();
 fdds::DataReaderQos loop_reader_qos(bool keep_all);
+// The plant's JointState writer: reliable, keep last 500 per joint, never blocks the plant.
+fdds::DataWriterQos joint_state_writer_qos();
 // Status writers with the liveliness lease above.
 fdds::DataWriterQos status_writer_qos();
 fdds::DataReaderQos status_reader_qos();

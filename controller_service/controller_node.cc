@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
@@ -68,6 +70,22 @@ class ControllerRun {
                              dds::loop_writer_qos());
     checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
                                    dds::durable_writer_qos());
+    fdds::Topic* store_topic = p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic);
+    // Not content-filtered: Fast DDS 2.9 crashed in writer-side filtering of this type (a
+    // sequence member; seen in the supervisor, DynamicData::clear_all_values). Every joint's
+    // checkpoint arrives, a few per second; this controller takes its own.
+    store_reader_ = p_.reader(store_topic, dds::durable_reader_qos());
+    // The snapshot buffer, sized once: periodic checkpoints copy into it without allocating.
+    checkpoint_.state().resize(controller_->state_size());
+    checkpoint_.controller(controller_->name().substr(0, 32));
+    checkpoint_.joint(static_cast<std::uint16_t>(options.joint));
+    checkpoint_.run_id(run_id_);
+    for (const supervisor::FaultSpec& f : cfg_.faults.script) {
+      if (f.joint == options.joint && (f.kind == supervisor::FaultSpec::Kind::kDropCommands ||
+                                       f.kind == supervisor::FaultSpec::Kind::kDelayCommands)) {
+        if (windows_.size() < flushed_.size()) windows_.push_back(f);
+      }
+    }
     status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
                                dds::status_reader_qos());
     std::random_device rd;
@@ -92,6 +110,7 @@ class ControllerRun {
                       : "the plant or the supervisor did not match within " +
                             std::to_string(options_.ready_timeout.count() / 1000) + " s");
     }
+    resume_if_restarted();
     status_.publish(msg::PARTICIPANT_READY, run_id_);
     spdlog::info("{}: ready ({})", status_.name(), controller_->name());
 
@@ -110,12 +129,15 @@ class ControllerRun {
       }
       while (dds::take_valid(state_reader_, js)) {
         if (js.run_id() != run_id_ || js.joint() != options_.joint) continue;
+        // A state sent again (the plant re-sends to a rejoining controller) or older than the
+        // resume point: answered already.
+        if (answered_ && js.step() < steps_) continue;
         last_state = std::chrono::steady_clock::now();
         if (steps_ == 0) status_.publish(msg::PARTICIPANT_RUNNING, run_id_);  // once
         answer(js);
       }
     }
-    publish_checkpoint();
+    publish_checkpoint(true);
     const auto ack = to_duration(std::chrono::seconds(2));
     // The supervisor must hold the last diagnostics and the checkpoint; the plant has already
     // used (or no longer needs) every command, and may be gone: no wait on those.
@@ -133,6 +155,50 @@ class ControllerRun {
     return 1;
   }
 
+  // A controller started again while its run is under way (the plant's status says RUNNING)
+  // takes up the latest checkpoint the supervisor holds for its joint: weights, gains, delay
+  // lines, PID memory. None (or one that does not fit): the scenario's initial state, said loud.
+  void resume_if_restarted() {
+    // The plant's latest status is durable: it arrives right after matching, if the plant is up.
+    dds::wait_until(
+        [&] {
+          plant_finished();
+          return plant_seen_ || failed_;
+        },
+        [] { return stop_requested(); }, std::chrono::milliseconds(300));
+    if (!plant_running_) return;
+    msg::JointCheckpoint c;
+    bool found = false;
+    dds::wait_until(
+        [&] {
+          while (dds::take_valid(store_reader_, c)) {
+            if (c.run_id() == run_id_ && c.joint() == options_.joint) found = true;
+          }
+          return found;
+        },
+        [] { return stop_requested(); }, std::chrono::seconds(2));
+    if (!found) {
+      spdlog::warn(
+          "{}: restarted mid-run, but no checkpoint of run {:016x} is held: starting from "
+          "the scenario's initial state",
+          status_.name(), run_id_);
+      return;
+    }
+    if (c.controller() != checkpoint_.controller() ||
+        !controller_->restore_state(c.state().data(), c.state().size())) {
+      spdlog::warn(
+          "{}: the checkpoint of step {} ({}, {} values) does not fit {} ({} values): "
+          "starting from the initial state",
+          status_.name(), c.step(), c.controller().to_string(), c.state().size(),
+          controller_->name(), controller_->state_size());
+      return;
+    }
+    steps_ = c.step();
+    answered_ = true;
+    spdlog::warn("{}: restarted mid-run: resumed from the checkpoint of step {}", status_.name(),
+                 c.step());
+  }
+
   // The plant published DONE (the run is over) or FAILED (this process ends too).
   bool plant_finished() {
     msg::ParticipantStatus s;
@@ -148,7 +214,10 @@ class ControllerRun {
         }
         continue;
       }
-      if (s.participant() != "plant" || s.run_id() != run_id_) continue;
+      if (s.participant() != "plant") continue;
+      plant_seen_ = true;
+      if (s.run_id() != run_id_) continue;
+      if (s.state() == msg::PARTICIPANT_RUNNING) plant_running_ = true;
       if (s.state() == msg::PARTICIPANT_DONE) plant_done_ = true;
       if (s.state() == msg::PARTICIPANT_FAILED) {
         fail("the plant failed: " + s.message().to_string());
@@ -172,7 +241,7 @@ class ControllerRun {
     command_.step(static_cast<std::uint32_t>(k));
     // Limited here as the in-process runner limits it: the plant refuses what exceeds the limit.
     command_.torque(supervisor::applied_torque(cfg_, out.u));
-    command_writer_->write(&command_);
+    send_command(k);
     diag_.joint(static_cast<std::uint16_t>(options_.joint));
     diag_.run_id(run_id_);
     diag_.step(static_cast<std::uint32_t>(k));
@@ -187,6 +256,34 @@ class ControllerRun {
     diag_.guard_events(controller_->guard_events());
     diag_writer_->write(&diag_);
     steps_ = k + 1;
+    answered_ = true;
+    if (steps_ % cfg_.faults.checkpoint_period_steps == 0) publish_checkpoint(false);
+  }
+
+  // Sends command_ (for step k), unless a scripted window drops or delays it (faults.script).
+  void send_command(std::uint64_t k) {
+    for (const supervisor::FaultSpec& w : windows_) {
+      if (k < w.step || k >= w.step + w.window_steps) continue;
+      if (w.kind == supervisor::FaultSpec::Kind::kDropCommands) return;
+      delayed_[k % delayed_.size()] = command_;  // sent when step k + delay_steps is answered
+      if (k >= w.step + w.delay_steps) {
+        command_writer_->write(&delayed_[(k - w.delay_steps) % delayed_.size()]);
+      }
+      return;
+    }
+    // Past a delay window: what is still held goes out now, oldest first.
+    for (const supervisor::FaultSpec& w : windows_) {
+      if (w.kind != supervisor::FaultSpec::Kind::kDelayCommands || flushed_[&w - &windows_[0]] ||
+          k < w.step + w.window_steps) {
+        continue;
+      }
+      flushed_[&w - &windows_[0]] = true;
+      const std::uint64_t end = w.step + w.window_steps;
+      for (std::uint64_t s = end > w.delay_steps ? end - w.delay_steps : 0; s < end; ++s) {
+        if (s >= w.step) command_writer_->write(&delayed_[s % delayed_.size()]);
+      }
+    }
+    command_writer_->write(&command_);
   }
 
   // Waits (bounded) for the PlantState of step k: it is written just before the JointStates.
@@ -208,15 +305,17 @@ class ControllerRun {
     return false;
   }
 
-  void publish_checkpoint() {
-    const auto* pid = dynamic_cast<const NeuroPid*>(controller_.get());
-    if (pid == nullptr) return;
-    msg::JointCheckpoint c;
-    c.joint(static_cast<std::uint16_t>(options_.joint));
-    c.run_id(run_id_);
-    c.step(static_cast<std::uint32_t>(steps_));
-    c.checkpoint_text(supervisor::format_weights(*pid, options_.joint, cfg_.name));
-    checkpoint_writer_->write(&c);
+  // The whole state into the preallocated sample (no allocation), and at the end of the run also
+  // the learned weights in text (what save_weights writes).
+  void publish_checkpoint(bool final) {
+    controller_->save_state(checkpoint_.state().data());
+    checkpoint_.step(static_cast<std::uint32_t>(steps_));
+    if (final) {
+      if (const auto* pid = dynamic_cast<const NeuroPid*>(controller_.get())) {
+        checkpoint_.checkpoint_text(supervisor::format_weights(*pid, options_.joint, cfg_.name));
+      }
+    }
+    checkpoint_writer_->write(&checkpoint_);
   }
 
   dds::Participant& p_;
@@ -234,6 +333,13 @@ class ControllerRun {
   fdds::DataWriter* command_writer_ = nullptr;
   fdds::DataWriter* diag_writer_ = nullptr;
   fdds::DataWriter* checkpoint_writer_ = nullptr;
+  fdds::DataReader* store_reader_ = nullptr;
+  msg::JointCheckpoint checkpoint_;
+  std::vector<supervisor::FaultSpec> windows_;  // this joint's drop/delay windows
+  std::array<bool, 64> flushed_{};              // per window: its delayed commands sent
+  std::array<msg::JointCommand, supervisor::kMaxCommandDelaySteps + 1> delayed_;
+  bool answered_ = false;  // steps_ is the next step to answer
+  bool plant_seen_ = false, plant_running_ = false;
   ArmSignals arm_;
   JointVector q_d_next_;
   std::uint64_t steps_ = 0;

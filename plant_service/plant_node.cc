@@ -65,7 +65,7 @@ class PlantRun {
     state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_writer_qos());
     joint_writer_ = p_.writer(p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic),
-                              dds::loop_writer_qos());
+                              dds::joint_state_writer_qos());
     // Keep all: every command is taken and checked (a flood on a joint's instance cannot push
     // the owner's command out of a keep-last history before the gate sees it).
     fdds::DataReaderQos command_qos = dds::loop_reader_qos(true);

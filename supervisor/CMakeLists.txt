@@ -3,9 +3,9 @@
 # Pure core: scenario resolution, reference, runner, metrics (no I/O, no DDS, no threads).
 armloop_library(supervisor_core
   SOURCES reference.cc run_config.cc controller_factory.cc inprocess_runner.cc metrics.cc
-          loop_parts.cc
+          loop_parts.cc fault_report.cc
   HEADERS reference.h run_config.h controller_factory.h inprocess_runner.h metrics.h run_record.h
-          loop_parts.h
+          loop_parts.h fault_report.h
   PUBLIC_DEPS armloop::controller_core armloop::plant_core armloop::proto_types)
 
 # Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
@@ -34,6 +34,11 @@ armloop_library(supervisor_dds
   HEADERS scenario_channel.h supervisor_node.h
   PUBLIC_DEPS supervisor_io armloop::dds_runtime
   PRIVATE_DEPS spdlog::spdlog)
+
+# A participant that sends bad commands (scripted corrupt_commands faults, the adversarial test).
+armloop_executable(armloop-fault-injector
+  SOURCES fault_injector_main.cc
+  DEPS armloop::dds_runtime armloop::cli)
 
 armloop_executable(armloop-supervisor
   SOURCES supervisor_main.cc

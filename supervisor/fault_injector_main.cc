@@ -1,6 +1,7 @@
-// armloop-test-injector: a separate DDS participant that attacks a running bench's command topic
-// (tests/supervisor/distributed_test.sh adversarial). It waits for the run's scenario and for
-// the plant to be stepping, then writes --count JointCommands cycling through every kind of bad
+// armloop-fault-injector: a separate DDS participant that attacks a running bench's command topic
+// (scenario faults.script corrupt_commands, started by the launcher; docs/faults.md; the
+// adversarial case of tests/supervisor/distributed_test.sh). It waits for the run's scenario and
+// for the plant to be stepping, then writes --count JointCommands cycling through every kind of bad
 // sample: another run's id, joint 0 and 17, NaN, ±Inf, 1e300 N·m, a step far in the future, an
 // old step — all from its own writer, which does not own any joint (so a sample that is right in
 // every other way is a second writer's). Prints what it sent, by kind, as JSON.
@@ -21,7 +22,9 @@
 int main(int argc, char** argv) {
   using namespace armloop;
   namespace fdds = eprosima::fastdds::dds;
-  CLI::App app{"armloop-test-injector: bad JointCommands against a running bench (tests only)"};
+  CLI::App app{
+      "armloop-fault-injector: bad JointCommands against a running bench, to prove that none is "
+      "applied (the plant counts each under its reason)"};
   std::string log_level = "warn", profile = "default";
   int domain = 0, joint = 2;
   long count = 10000;
@@ -31,8 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--joint", joint, "The joint to attack")->check(CLI::Range(1, 16));
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
-  return cli::run_service("armloop-test-injector", [&] {
-    armloop::dds::Participant p(domain, profile, "armloop-test-injector");
+  return cli::run_service("armloop-fault-injector", [&] {
+    armloop::dds::Participant p(domain, profile, "armloop-fault-injector");
     auto* scenario_r = p.reader(p.topic<msg::RunScenarioPubSubType>(armloop::dds::kScenarioTopic),
                                 armloop::dds::durable_reader_qos());
     fdds::DataReaderQos watch = armloop::dds::loop_reader_qos(false);

@@ -9,10 +9,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <thread>
 #include <vector>
 
 #include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "common/dds_topics.h"
 #include "common/stop_signal.h"
 #include "supervisor/controller_setup.h"
 #include "supervisor/scenario_loader.h"
@@ -24,6 +27,7 @@ namespace armloop::supervisor {
 namespace {
 
 namespace fs = std::filesystem;
+namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 
 struct Child {
@@ -31,6 +35,8 @@ struct Child {
   pid_t pid = -1;
   bool running = false;
   int exit_code = 0;
+  bool killed_by_script = false;  // a scripted kill_controller: its exit code is expected
+  std::vector<std::string> args;  // to start it again
 };
 
 // A sibling binary: next to this one (installed), or in its build-tree folder.
@@ -55,8 +61,124 @@ Child spawn(const std::string& name, const std::vector<std::string>& args) {
     return c;
   }
   c.running = true;
+  c.args = args;
   return c;
 }
+
+// The scenario's launcher-applied faults (kill_controller, its restart, corrupt_commands), each
+// when the plant reaches its step; what was done is written to faults.csv in the run directory.
+class FaultScript {
+ public:
+  FaultScript(const RunConfig& cfg, const LaunchOptions& o) : cfg_(cfg), o_(o) {
+    for (const FaultSpec& f : cfg.faults.script) {
+      if (f.kind == FaultSpec::Kind::kKillController ||
+          f.kind == FaultSpec::Kind::kCorruptCommands) {
+        pending_.push_back(f);
+      }
+    }
+    if (pending_.empty()) return;
+    participant_ = std::make_unique<dds::Participant>(o.domain, o.profile, "armloop-launcher");
+    fdds::DataReaderQos watch = dds::loop_reader_qos(false);
+    watch.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    watch.history().depth = 1;
+    state_reader_ = participant_->reader(
+        participant_->topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), watch);
+  }
+
+  bool active() const { return !pending_.empty() || !restarts_.empty(); }
+
+  // Applies what is due; returns the child index whose process must start again, if any.
+  void poll(std::vector<Child>& children, const std::string& controller_bin,
+            const std::string& injector_bin, const std::vector<std::string>& common) {
+    if (!active()) return;
+    msg::PlantState st;
+    while (dds::take_valid(state_reader_, st)) step_ = std::max<std::uint64_t>(step_, st.step());
+    const auto now = Clock::now();
+    while (!pending_.empty() && step_ >= pending_.front().step && step_ > 0) {
+      const FaultSpec f = pending_.front();
+      pending_.erase(pending_.begin());
+      if (f.kind == FaultSpec::Kind::kKillController) {
+        Child* c = controller_of(children, f.joint);
+        if (c == nullptr) {
+          spdlog::warn("fault script: controller {} is not running, nothing to kill", f.joint);
+          continue;
+        }
+        kill(c->pid, SIGKILL);  // by PID: a process this launcher started
+        c->killed_by_script = true;
+        log(now, "kill_controller", f.joint, c->pid);
+        spdlog::warn("fault script: killed controller {} (pid {}) at plant step {}", f.joint,
+                     c->pid, step_);
+        if (f.restart_after_s) {
+          restarts_.push_back(
+              {now + std::chrono::microseconds(std::llround(*f.restart_after_s * 1e6)), f.joint});
+        }
+      } else {
+        std::vector<std::string> args = {injector_bin, "--joint", std::to_string(f.joint),
+                                         "--count", std::to_string(f.count)};
+        args.insert(args.end(), common.begin(), common.end());
+        children.push_back(spawn("armloop-fault-injector", args));
+        log(now, "corrupt_commands", f.joint, children.back().pid);
+      }
+    }
+    for (auto it = restarts_.begin(); it != restarts_.end();) {
+      if (now < it->at) {
+        ++it;
+        continue;
+      }
+      std::vector<std::string> args = {controller_bin, "--joint", std::to_string(it->joint)};
+      args.insert(args.end(), common.begin(), common.end());
+      children.push_back(spawn("armloop-controller " + std::to_string(it->joint), args));
+      log(now, "restart_controller", it->joint, children.back().pid);
+      spdlog::warn("fault script: started controller {} again (pid {}) at plant step {}", it->joint,
+                   children.back().pid, step_);
+      it = restarts_.erase(it);
+    }
+  }
+
+  // faults.csv: what the launcher did, at which plant step (as last seen: the plant may be a
+  // step or two further).
+  void write(const std::string& dir) const {
+    if (rows_.empty()) return;
+    std::FILE* out = std::fopen((dir + "/faults.csv").c_str(), "w");
+    if (out == nullptr) {
+      spdlog::warn("cannot write {}/faults.csv", dir);
+      return;
+    }
+    std::fprintf(out, "wall_s,action,joint,pid,plant_step\n");
+    for (const std::string& r : rows_) std::fprintf(out, "%s\n", r.c_str());
+    std::fclose(out);
+  }
+
+ private:
+  struct Restart {
+    Clock::time_point at;
+    int joint;
+  };
+  static Child* controller_of(std::vector<Child>& children, int joint) {
+    const std::string name = "armloop-controller " + std::to_string(joint);
+    for (auto it = children.rbegin(); it != children.rend(); ++it) {
+      if (it->name == name && it->running) return &*it;
+    }
+    return nullptr;
+  }
+  void log(Clock::time_point now, const char* action, int joint, pid_t pid) {
+    char row[160];
+    std::snprintf(row, sizeof row, "%.6f,%s,%d,%d,%llu",
+                  std::chrono::duration<double>(now - start_).count(), action, joint,
+                  static_cast<int>(pid), static_cast<unsigned long long>(step_));
+    rows_.emplace_back(row);
+  }
+
+  const RunConfig& cfg_;
+  const LaunchOptions& o_;
+  std::vector<FaultSpec> pending_;
+  std::vector<Restart> restarts_;
+  std::vector<std::string> rows_;
+  std::unique_ptr<dds::Participant> participant_;
+  fdds::DataReader* state_reader_ = nullptr;
+  std::uint64_t step_ = 0;
+  Clock::time_point start_ = Clock::now();
+};
 
 // Reaps the children that exited; returns how many still run.
 int reap(std::vector<Child>& children) {
@@ -96,9 +218,9 @@ void signal_all(std::vector<Child>& children, int sig) {
 
 int launch_distributed(const LaunchOptions& o) {
   int joints = 0;
+  RunConfig cfg;
   try {
-    const RunConfig cfg =
-        parse_scenario(read_scenario_text(o.scenario_path), o.scenario_path, o.seed);
+    cfg = parse_scenario(read_scenario_text(o.scenario_path), o.scenario_path, o.seed);
     read_checkpoints(cfg, o.scenario_path);  // a missing checkpoint: nothing started
     dds::profile_file(o.profile);            // an unknown profile: one message, nothing started
     joints = cfg.joint_count();
@@ -109,10 +231,13 @@ int launch_distributed(const LaunchOptions& o) {
   const std::string supervisor_bin = find_binary("armloop-supervisor", "supervisor");
   const std::string plant_bin = find_binary("armloop-plant", "plant_service");
   const std::string controller_bin = find_binary("armloop-controller", "controller_service");
-  if (supervisor_bin.empty() || plant_bin.empty() || controller_bin.empty()) {
+  const std::string injector_bin = find_binary("armloop-fault-injector", "supervisor");
+  if (supervisor_bin.empty() || plant_bin.empty() || controller_bin.empty() ||
+      injector_bin.empty()) {
     std::fprintf(stderr,
-                 "armloop run: armloop-supervisor, armloop-plant and armloop-controller must be "
-                 "installed next to armloop (or in its build tree)\n");
+                 "armloop run: armloop-supervisor, armloop-plant, armloop-controller and "
+                 "armloop-fault-injector must be installed next to armloop (or in its build "
+                 "tree)\n");
     return 1;
   }
   const std::vector<std::string> common = {
@@ -144,23 +269,27 @@ int launch_distributed(const LaunchOptions& o) {
       return 1;
     }
   }
-  Child* supervisor = o.profile == "discovery-server" ? &children[1] : &children[0];
+  // By index: the fault script may add children (restarted controllers, injectors).
+  const std::size_t supervisor = o.profile == "discovery-server" ? 1 : 0;
   const std::size_t first_service = o.profile == "discovery-server" ? 1 : 0;
 
+  FaultScript script(cfg, o);
   bool interrupted = false;
   while (reap(children) > 0) {
+    script.poll(children, controller_bin, injector_bin, common);
     if (stop_requested()) {
       interrupted = true;
       std::fprintf(stderr, "armloop run: interrupted, stopping every process\n");
       signal_all(children, SIGINT);
       break;
     }
-    if (!supervisor->running) {
+    if (!children[supervisor].running) {
       // The supervisor is done: the others end on their own right after; then stop stragglers.
       if (!wait_all(children, std::chrono::seconds(5))) signal_all(children, SIGINT);
       break;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // A pending fault is applied within a millisecond of its step (0.5 period at 500 Hz).
+    std::this_thread::sleep_for(std::chrono::milliseconds(script.active() ? 1 : 20));
   }
   if (!wait_all(children, std::chrono::seconds(5))) {
     for (const Child& c : children) {
@@ -169,10 +298,14 @@ int launch_distributed(const LaunchOptions& o) {
     signal_all(children, SIGKILL);
     wait_all(children, std::chrono::seconds(5));
   }
+  script.write(o.out_dir.empty() ? "runs/" + cfg.name : o.out_dir);
   if (interrupted) return 130;
-  if (supervisor->exit_code != 0) return supervisor->exit_code;
+  if (children[supervisor].exit_code != 0) return children[supervisor].exit_code;
   for (std::size_t i = first_service; i < children.size(); ++i) {
-    if (children[i].exit_code != 0 && children[i].name != "discovery-server") return 1;
+    if (children[i].exit_code != 0 && children[i].name != "discovery-server" &&
+        !children[i].killed_by_script) {
+      return 1;
+    }
   }
   return 0;
 }

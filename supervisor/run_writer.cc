@@ -15,6 +15,7 @@
 
 #include "common/errors.h"
 #include "idl/record.pb.h"
+#include "supervisor/fault_report.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -259,6 +260,24 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
     *events.add_values() = v;
   }
   *f["events"].mutable_list_value() = events;
+  ListValue faults;  // docs/faults.md
+  for (const FaultEntry& e : fault_entries(cfg, rec)) {
+    Value v;
+    auto& ff = *v.mutable_struct_value()->mutable_fields();
+    ff["joint"] = number(e.joint);
+    ff["lost_step"] = number(static_cast<double>(e.lost_step));
+    ff["last_command_step"] = number(static_cast<double>(e.last_command_step));
+    ff["detect_periods"] = number(static_cast<double>(e.detect_periods()));
+    const auto step_or_null = [](const std::optional<std::uint64_t>& s) {
+      return number_or_null(s ? std::optional<double>(static_cast<double>(*s)) : std::nullopt);
+    };
+    ff["handover_step"] = step_or_null(e.handover_step);
+    ff["live_step"] = step_or_null(e.live_step);
+    ff["handover_jump_nm"] = number(e.handover_jump);
+    ff["scripted"] = boolean(e.scripted);
+    *faults.add_values() = v;
+  }
+  *f["faults"].mutable_list_value() = faults;
   Value timing_v;
   auto& tf = *timing_v.mutable_struct_value()->mutable_fields();
   tf["wall_time_s"] = number(timing.wall_time_s);

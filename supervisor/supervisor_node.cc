@@ -16,6 +16,7 @@
 #include "common/stop_signal.h"
 #include "plant_service/command_gate.h"
 #include "supervisor/controller_setup.h"
+#include "supervisor/fault_report.h"
 #include "supervisor/loop_parts.h"
 #include "supervisor/metrics.h"
 #include "supervisor/run_report.h"
@@ -73,6 +74,8 @@ class SupervisorRun {
                              dds::loop_reader_qos(true));
     checkpoint_reader_ = p_.reader(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
                                    dds::durable_reader_qos());
+    store_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic),
+                              dds::durable_writer_qos());
     stats_reader_ = p_.reader(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                               dds::loop_reader_qos(true));
     // Every step's samples, allocated once: state 0..N (N carries the last torque).
@@ -87,6 +90,7 @@ class SupervisorRun {
     std::string why;
     if (!wait_ready(why)) return finish_failed(why);
     status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
+    running_ = true;
     publish_events();
     const auto run_start = Clock::now();
     spdlog::info("supervisor: run {:016x} started ({} steps, {})", run_id_, cfg_.steps, o_.mode);
@@ -162,9 +166,12 @@ class SupervisorRun {
     }
   }
 
-  // A peer that failed or vanished, named with its message; "" if none.
+  // A peer that failed or vanished, named with its message; "" if none. While the run is on and
+  // the scenario holds lost joints (faults.on_loss: hold), a controller's loss is a fault the
+  // plant contains and the record shows, not the end of the run.
   std::string peer_problem() const {
     for (int i = 0; i <= n_; ++i) {
+      if (i > 0 && running_ && cfg_.faults.tolerates_loss()) continue;
       const auto it = peers_.find(who(i));
       if (it == peers_.end()) continue;
       const PeerStatus& p = it->second;
@@ -226,6 +233,9 @@ class SupervisorRun {
       StepSamples& s = steps_[state_.step()];
       s.state = state_;
       s.has_state = true;
+      for (int j = 0; j < n_; ++j) {  // as the plant does: a lost joint's next writer may own it
+        if (state_.lost_mask() & (1u << j)) gate_.release(j + 1);
+      }
     }
     msg::JointCommand c;
     fdds::SampleInfo info;
@@ -255,7 +265,39 @@ class SupervisorRun {
     while (dds::take_valid(stats_reader_, st)) {
       if (st.run_id() == run_id_ && st.participant() == "plant-run") run_stats_ = st;
     }
+    take_checkpoints();
     return any;
+  }
+
+  // Keeps each joint's latest checkpoint and serves it on the durable store topic, so that it
+  // outlives the controller that wrote it (a restarted controller resumes from it).
+  void take_checkpoints() {
+    while (dds::take_valid(checkpoint_reader_, checkpoint_)) {
+      if (checkpoint_.run_id() != run_id_ || checkpoint_.joint() < 1 || checkpoint_.joint() > n_) {
+        continue;
+      }
+      if (!checkpoint_.checkpoint_text().empty()) {
+        checkpoints_[checkpoint_.joint() - 1] = checkpoint_.checkpoint_text();
+      }
+      store_writer_->write(&checkpoint_);
+    }
+  }
+
+  // Joints whose samples at step k may be missing because the plant held them: a state within
+  // the detection window after k reports the joint in safe hold. Sets `known` false when those
+  // states have not all arrived yet.
+  std::uint32_t held_at(std::uint64_t k, bool& known) const {
+    known = true;
+    std::uint32_t held = 0;
+    const std::uint64_t window = cfg_.faults.safe_hold.loss_after_steps + 2;
+    for (std::uint64_t s = k + 1; s <= std::min<std::uint64_t>(k + window, cfg_.steps); ++s) {
+      if (!steps_[s].has_state) {
+        known = false;
+        continue;
+      }
+      held |= steps_[s].state.safe_hold_mask();
+    }
+    return held;
   }
 
   // "step k: state, command of joint 2, ..." for the first incomplete step.
@@ -277,14 +319,23 @@ class SupervisorRun {
     return steps_[cfg_.steps].has_state ? "none" : "the final state";
   }
 
-  // Advances recorded_ over the steps that are complete, up to k.
+  // Advances recorded_ over the steps that are complete, up to k. A joint the plant held is
+  // excused from commands and diagnostics (the record marks the gap with fault events).
   bool complete_up_to(std::uint64_t k) {
-    const std::uint32_t all = (1u << n_) - 1u;
     for (; recorded_ < k; ++recorded_) {
-      const StepSamples& s = steps_[recorded_];
-      if (!s.has_state || s.command_mask != all || s.diag_mask != all) return false;
+      if (!step_complete(recorded_)) return false;
     }
     return true;
+  }
+
+  bool step_complete(std::uint64_t k) const {
+    const std::uint32_t all = (1u << n_) - 1u;
+    const StepSamples& s = steps_[k];
+    if (!s.has_state) return false;
+    if (s.command_mask == all && s.diag_mask == all) return true;
+    bool known = false;
+    const std::uint32_t held = held_at(k, known);
+    return (s.command_mask | held) == all && (s.diag_mask | held) == all;
   }
 
   // Receives until the plant is done and every sample is in (or the run failed).
@@ -351,12 +402,7 @@ class SupervisorRun {
           return true;
         },
         [] { return false; }, std::chrono::seconds(5));
-    msg::JointCheckpoint c;
-    while (dds::take_valid(checkpoint_reader_, c)) {
-      if (c.run_id() == run_id_ && c.joint() >= 1 && c.joint() <= n_) {
-        checkpoints_[c.joint() - 1] = c.checkpoint_text();
-      }
-    }
+    take_checkpoints();
   }
 
   RunRecord build_record() const {
@@ -381,9 +427,11 @@ class SupervisorRun {
     controller::ArmSignals arm;
     JointVector q_d_next;
     const std::uint32_t all = (1u << n_) - 1u;
+    (void)all;
+    add_fault_events(rec);
     for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
       const StepSamples& s = steps_[k];
-      if (!s.has_state || s.command_mask != all || s.diag_mask != all) ++rec.samples_lost;
+      if (!step_complete(k)) ++rec.samples_lost;
       if (!s.has_state) continue;  // nothing to show for this step
       sample_reference(cfg_, k, arm, q_d_next);
       rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.state.payload_mass()});
@@ -416,6 +464,35 @@ class SupervisorRun {
       }
     }
     return rec;
+  }
+
+  // The plant's safe-hold transitions as record events (state k + 1 reports the torque of step k),
+  // after the scenario's events, ordered by step.
+  void add_fault_events(RunRecord& rec) const {
+    std::uint32_t hold = 0, lost = 0;
+    for (std::uint64_t k = 1; k <= cfg_.steps; ++k) {
+      if (!steps_[k].has_state) continue;
+      const msg::PlantState& st = steps_[k].state;
+      for (int j = 0; j < n_; ++j) {
+        const std::uint32_t bit = 1u << j;
+        const bool was_lost = lost & bit, was_held = hold & bit;
+        const bool is_lost = st.lost_mask() & bit, is_held = st.safe_hold_mask() & bit;
+        const double t = static_cast<double>(k - 1) * cfg_.dt();
+        if (is_lost && !was_lost) {
+          rec.events.push_back(
+              {k - 1, t, kJointLostEvent,
+               static_cast<double>(st.last_command_step()[static_cast<std::size_t>(j)]), j + 1});
+        } else if (is_held && !is_lost && (was_lost || !was_held)) {
+          rec.events.push_back({k - 1, t, kHandoverEvent, 0.0, j + 1});
+        } else if (!is_held && was_held) {
+          rec.events.push_back({k - 1, t, kJointLiveEvent, 0.0, j + 1});
+        }
+      }
+      hold = st.safe_hold_mask();
+      lost = st.lost_mask();
+    }
+    std::stable_sort(rec.events.begin(), rec.events.end(),
+                     [](const EventRow& a, const EventRow& b) { return a.step < b.step; });
   }
 
   RunTiming timing(double wall) const {
@@ -470,6 +547,24 @@ class SupervisorRun {
     if (o_.figures) draw_figures(dir);
     print_summary(cfg_, metrics, t, dir);
     const bool complete = rec.samples_lost == 0 && rec.steps.size() == cfg_.steps;
+    std::string unscripted;
+    for (const FaultEntry& e : fault_entries(cfg_, rec)) {
+      spdlog::warn(
+          "supervisor: joint {} lost at step {} ({} periods after its newest command), "
+          "back at step {}, hand-over torque step {:.3g} N·m{}",
+          e.joint, e.lost_step, e.detect_periods(),
+          e.live_step ? std::to_string(*e.live_step) : std::string("never"), e.handover_jump,
+          e.scripted ? "" : " (not scripted)");
+      if (!e.scripted && unscripted.empty()) {
+        unscripted = "joint " + std::to_string(e.joint) + " lost at step " +
+                     std::to_string(e.lost_step) + " without a scripted fault";
+      }
+    }
+    if (!unscripted.empty()) {
+      // The plant contained it and the record shows it; faults.on_loss: end makes it fatal.
+      std::fprintf(stderr, "armloop-supervisor: warning: %s (see summary.json faults)\n",
+                   unscripted.c_str());
+    }
     if (!failure.empty() || !complete) {
       const std::string why =
           failure.empty() ? std::to_string(rec.samples_lost) + " steps lost" : failure;
@@ -507,6 +602,9 @@ class SupervisorRun {
   fdds::DataReader* command_reader_ = nullptr;
   fdds::DataReader* diag_reader_ = nullptr;
   fdds::DataReader* checkpoint_reader_ = nullptr;
+  fdds::DataWriter* store_writer_ = nullptr;
+  msg::JointCheckpoint checkpoint_;
+  bool running_ = false;
   fdds::DataReader* stats_reader_ = nullptr;
   plant::CommandGate gate_{n_, 0, cfg_.torque_limit, true};  // run id set in the constructor
   std::map<std::string, PeerStatus> peers_;

@@ -97,11 +97,6 @@ add_test(NAME clang_format
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(clang_format PROPERTIES LABELS "lint" TIMEOUT 120)
 
-# A bad-command injector (a separate participant) for the adversarial test. Not installed.
-add_executable(armloop-test-injector tools/command_injector.cc)
-target_link_libraries(armloop-test-injector PRIVATE armloop::dds_runtime armloop::cli)
-target_compile_definitions(armloop-test-injector PRIVATE ARMLOOP_VERSION="${PROJECT_VERSION}")
-armloop_warnings(armloop-test-injector)
 
 # The distributed run: real processes over Fast DDS on loopback, one domain id per test.
 set(distributed_test bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/distributed_test.sh

@@ -203,7 +203,7 @@ case $case_name in
     ;;
   adversarial)
     domain=$1
-    injector="$build/tests/armloop-test-injector"
+    injector="$build/supervisor/armloop-fault-injector"
     scenario="$src/tests/supervisor/data/long-40s.textproto"
     "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$tmp/run" --no-figures \
