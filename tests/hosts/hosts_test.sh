@@ -8,7 +8,7 @@
 #                  (the udp profile) or through a discovery server on the supervisor host: the
 #                  record is bit-identical to in-process, and the run's bytes crossed the bridge
 #   freerun DOMAIN       a 5 s free run across the hosts completes; prints its latency and jitter
-#   link_down DOMAIN     controller 1's link down for 1 s and up again during a lockstep run: the
+#   link_down DOMAIN [S] controller 1's link down for S s (1) and up again during a lockstep run: the
 #                        plant waits (hard timeout 5 s) and resumes; 0 samples lost, the record
 #                        identical to in-process; prints the time to recover after link up
 #   rate_limit DOMAIN    controller 1's link limited by tbf (both directions): lockstep completes,
@@ -199,6 +199,7 @@ case $case_name in
     log "free run across hosts: $(summary "$j" "'latency p50 %.0f us p99 %.0f us max %.0f us; period mean %.1f us, jitter (stddev) %.1f us, max %.0f us; missed deadlines %d; joints lost (safe hold, unscripted) %d' % (d['timing']['latency_us']['p50'], d['timing']['latency_us']['p99'], d['timing']['latency_us']['max'], d['timing']['period_us']['mean'], d['timing']['period_us']['stddev'], d['timing']['period_us']['max'], d['timing']['missed_deadlines'], len([f for f in d.get('faults', []) if not f.get('scripted')]))")"
     ;;
   link_down)
+    down_s=${1:-1}
     scenario="$src/tests/hosts/data/link-10s.textproto"
     hosts_up "$domain" 2
     inprocess "$scenario" "$tmp/ref"
@@ -210,10 +211,10 @@ case $case_name in
     wait_for_log "$tmp/supervisor.log" "step 1000/5000" 60 || fail "the run did not reach step 1000"
     t_down=$EPOCHREALTIME
     host_link c1 down
-    sleep 1
+    sleep "$down_s"
     host_link c1 up
     t_up=$EPOCHREALTIME
-    bench_wait || fail "the run did not survive 1 s without controller 1's link"
+    bench_wait || fail "the run did not survive $down_s s without controller 1's link"
     same_record "$tmp/ref" "$tmp/run"
     j="$tmp/run/summary.json"
     [[ $(summary "$j" "d['samples_lost']") == 0 ]] || fail "samples lost"
