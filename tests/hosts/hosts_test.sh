@@ -18,7 +18,9 @@
 #                        in the unsecured run and not in the secured one
 #   intruder DOMAIN      during a secured run, a participant without a valid identity (the udp
 #                        profile; and one with a certificate of another CA) receives 0 samples; its
-#                        commands change nothing (the record is the in-process one)
+#                        commands change nothing (the record is the in-process one); the read-only
+#                        identity cannot create a command writer; controller 1's identity can write
+#                        joint 2's commands (one topic for all joints) but the plant refuses them
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -31,6 +33,9 @@ armloop="$build/supervisor/armloop"
 supervisor="$build/supervisor/armloop-supervisor"
 plant="$build/plant_service/armloop-plant"
 controller="$build/controller_service/armloop-controller"
+# The bad-command injector: a shipped tool now (supervisor/), a test tool before.
+injector="$build/supervisor/armloop-fault-injector"
+[[ -x $injector ]] || injector="$build/tests/armloop-test-injector"
 scen="$src/supervisor/scenarios"
 py_=/usr/bin/python3
 limit=180  # every process of a case ends within this many seconds, whatever happens
@@ -310,20 +315,27 @@ PY
     echo_on x2 rogue "$tmp/rogue/monitor/secure.xml"         # a certificate of another CA
     echo_on x3 monitor "$tmp/pki/monitor/secure.xml"         # the bench's read-only identity
     # A participant without identity tries to write commands: it never gets the scenario.
-    host_run x1 60 "$tmp/inject-none.log" "$build/tests/armloop-test-injector" --domain "$domain" \
+    host_run x1 60 "$tmp/inject-none.log" "$injector" --domain "$domain" \
       --profile udp --count 1000 --joint 2
     inject_none=$host_last_pid
     # The read-only identity may not create a command writer at all (local access control).
     rc=0
-    ip netns exec "$(hosts_ns_of x3)" timeout 60 "$build/tests/armloop-test-injector" \
+    ip netns exec "$(hosts_ns_of x3)" timeout 60 "$injector" \
       --domain "$domain" --profile "$tmp/pki/monitor/secure.xml" --count 10 --joint 2 \
       > "$tmp/inject-monitor.log" 2>&1 || rc=$?
     [[ $rc -ne 0 ]] || fail "the monitor identity wrote commands"
     grep -q "cannot create a writer on armloop/joint_command" "$tmp/inject-monitor.log" \
       || fail "monitor injector: $(tail -2 "$tmp/inject-monitor.log")"
+    # Controller 1's identity writing joint 2's commands: access control lets it (one topic for
+    # every joint, docs/multi-host.md); the plant's command gate refuses every one.
+    ip netns exec "$(hosts_ns_of x2)" timeout 60 "$injector" --domain "$domain" \
+      --profile "$tmp/pki/controller-1/secure.xml" --count 200 --joint 2 \
+      > "$tmp/inject-c1.json" 2> "$tmp/inject-c1.log" || fail "controller-1 injector failed"
     for pid in "${echo_pids[@]}"; do wait "$pid" || fail "a watcher failed (exit $?)"; done
     bench_wait || fail "the secured run failed with intruders around"
     same_record "$tmp/ref" "$tmp/run"
+    rejected=$(summary "$tmp/run/summary.json" "sum(d['rejected'].values())")
+    [[ $rejected -eq 200 ]] || fail "the plant refused $rejected of controller 1's 200 commands"
     count() { grep -c "$2" "$tmp/echo-$1.log" || true; }
     n_mon=$(($(count monitor-cmd "^joint ") + $(count monitor-state "step")))
     [[ $n_mon -gt 0 ]] || fail "the bench's monitor identity saw nothing: the probe is broken"
@@ -339,6 +351,8 @@ PY
       "no identity 0, identity of another CA 0, the bench's monitor identity $n_mon"
     log "unauthenticated injector: never got the scenario, wrote nothing; read-only identity:" \
       "cannot create a command writer (access control)"
+    log "controller 1's identity wrote 200 bad commands for joint 2: delivered (not an access" \
+      "control matter), all refused by the plant's gate: $(summary "$tmp/run/summary.json" "d['rejected']")"
     ;;
   *)
     fail "unknown case"
