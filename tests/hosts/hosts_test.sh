@@ -103,8 +103,7 @@ bench_wait() {
 
 # wait_for_log FILE PATTERN SECONDS: bounded poll
 wait_for_log() {
-  local i
-  for i in $(seq 1 $(($3 * 20))); do
+  for _ in $(seq 1 $(($3 * 20))); do
     grep -q "$2" "$1" 2> /dev/null && return 0
     sleep 0.05
   done
@@ -345,8 +344,9 @@ PY
     done
     rc=0
     wait "$inject_none" || rc=$?
-    [[ $rc -ne 0 ]] && grep -q "no scenario" "$tmp/inject-none.log" \
-      || fail "unauthenticated injector: exit $rc: $(tail -2 "$tmp/inject-none.log")"
+    if [[ $rc -eq 0 ]] || ! grep -q "no scenario" "$tmp/inject-none.log"; then
+      fail "unauthenticated injector: exit $rc: $(tail -2 "$tmp/inject-none.log")"
+    fi
     log "secured run with intruders: record identical to in-process; samples received in 3 s:" \
       "no identity 0, identity of another CA 0, the bench's monitor identity $n_mon"
     log "unauthenticated injector: never got the scenario, wrote nothing; read-only identity:" \

@@ -1,3 +1,4 @@
+# shellcheck shell=bash disable=SC2034
 # Hosts as Linux network namespaces, for tests/hosts/hosts_test.sh and scripts/bench-hosts.
 # Source it; do not run it. Needs root (ip netns, veth, bridge, tc).
 #
