@@ -51,6 +51,36 @@ void StatusPublisher::flush(std::chrono::milliseconds timeout) {
   writer_->wait_for_acknowledgments(to_duration(timeout));
 }
 
+bool StatusWatch::next(msg::ParticipantStatus& sample, Gone& gone) {
+  gone.name.clear();
+  fdds::LivelinessChangedStatus live;
+  if (reader_->get_liveliness_changed_status(live) ==
+          eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
+      (live.not_alive_count_change > 0 || live.alive_count_change < 0)) {
+    for (const Writer& w : writers_) {
+      if (w.handle == live.last_publication_handle) pending_.push_back(w.who);
+    }
+  }
+  if (!pending_.empty()) {
+    gone = pending_.back();
+    pending_.pop_back();
+    return true;
+  }
+  fdds::SampleInfo info;
+  while (reader_->take_next_sample(&sample, &info) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    bool known = false;
+    for (Writer& w : writers_) known = known || w.handle == info.publication_handle;
+    if (!known) {
+      writers_.push_back(
+          {info.publication_handle, {sample.participant().to_string(), sample.instance()}});
+    }
+    return true;
+  }
+  return false;
+}
+
 std::string state_name(msg::ParticipantState state) {
   switch (state) {
     case msg::PARTICIPANT_STARTING:

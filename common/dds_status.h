@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "common/dds_participant.h"
 #include "idl/armloopPubSubTypes.h"
@@ -59,5 +61,35 @@ bool wait_until(Done done, Stop stop, std::chrono::milliseconds timeout) {
 }
 
 std::string state_name(msg::ParticipantState state);
+
+// Reads armloop/status and tells which participants' processes are gone. Fast DDS 2.9 neither
+// hands a reader an invalid sample when a writer's process dies nor (measured, with SIGKILL)
+// reports the status writer's 1 s liveliness lease as lost: a killed plant went unnoticed for
+// 10 s. What it does report is the writer leaving the reader's liveliness count when the dead
+// participant's discovery lease (3 s in the shipped profiles) expires; this watches that count.
+class StatusWatch {
+ public:
+  // A process that is gone: its participant name and its ParticipantStatus.instance (two
+  // processes may have carried the same name, e.g. a plant started again).
+  struct Gone {
+    std::string name;
+    std::uint64_t instance = 0;
+    bool empty() const { return name.empty(); }
+  };
+
+  explicit StatusWatch(fdds::DataReader* reader) : reader_(reader) {}
+  // Takes the next status sample; false when none is left. Sets `gone` to a participant whose
+  // process is gone (then returns true with no sample), else clears it.
+  bool next(msg::ParticipantStatus& sample, Gone& gone);
+
+ private:
+  struct Writer {
+    fdds::InstanceHandle_t handle;
+    Gone who;
+  };
+  fdds::DataReader* reader_;
+  std::vector<Writer> writers_;
+  std::vector<Gone> pending_;  // gone, not yet reported
+};
 
 }  // namespace armloop::dds

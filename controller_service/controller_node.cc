@@ -88,6 +88,7 @@ class ControllerRun {
     }
     status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
                                dds::status_reader_qos());
+    status_watch_ = std::make_unique<dds::StatusWatch>(status_reader_);
     std::random_device rd;
     command_.controller_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
     arm_.q = JointVector::Zero(cfg_.joint_count());
@@ -110,6 +111,7 @@ class ControllerRun {
                       : "the plant or the supervisor did not match within " +
                             std::to_string(options_.ready_timeout.count() / 1000) + " s");
     }
+    spdlog::debug("{}: matched after {:.3f} s", status_.name(), since_start());
     resume_if_restarted();
     status_.publish(msg::PARTICIPANT_READY, run_id_);
     spdlog::info("{}: ready ({})", status_.name(), controller_->name());
@@ -149,6 +151,11 @@ class ControllerRun {
   }
 
  private:
+  double since_start() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - options_.started)
+        .count();
+  }
+
   int fail(const std::string& message) {
     spdlog::error("{}: {}", status_.name(), message);
     status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(steps_), message);
@@ -166,13 +173,17 @@ class ControllerRun {
           return plant_seen_ || failed_;
         },
         [] { return stop_requested(); }, std::chrono::milliseconds(300));
+    spdlog::debug("{}: plant status after {:.3f} s", status_.name(), since_start());
     if (!plant_running_) return;
-    msg::JointCheckpoint c;
+    msg::JointCheckpoint c, sample;
     bool found = false;
     dds::wait_until(
         [&] {
-          while (dds::take_valid(store_reader_, c)) {
-            if (c.run_id() == run_id_ && c.joint() == options_.joint) found = true;
+          while (dds::take_valid(store_reader_, sample)) {  // every joint's: keep this one's
+            if (sample.run_id() == run_id_ && sample.joint() == options_.joint) {
+              c = sample;
+              found = true;
+            }
           }
           return found;
         },
@@ -195,20 +206,20 @@ class ControllerRun {
     }
     steps_ = c.step();
     answered_ = true;
-    spdlog::warn("{}: restarted mid-run: resumed from the checkpoint of step {}", status_.name(),
-                 c.step());
+    spdlog::warn(
+        "{}: restarted mid-run: resumed from the checkpoint of step {} ({:.3f} s after "
+        "start)",
+        status_.name(), c.step(), since_start());
   }
 
   // The plant published DONE (the run is over) or FAILED (this process ends too).
   bool plant_finished() {
     msg::ParticipantStatus s;
-    fdds::SampleInfo info;
-    while (status_reader_->take_next_sample(&s, &info) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {
-        msg::ParticipantStatus key;
-        status_reader_->get_key_value(&key, info.instance_handle);
-        if (key.participant() == "plant" && !plant_done_ && !failed_) {
+    dds::StatusWatch::Gone gone;
+    while (status_watch_->next(s, gone)) {
+      if (!gone.empty()) {
+        // The run's plant: the one that is running it (another one may come and go).
+        if (gone.name == "plant" && gone.instance == plant_instance_ && !plant_done_ && !failed_) {
           fail("the plant vanished (its status lost liveliness)");
           failed_ = true;
         }
@@ -217,7 +228,11 @@ class ControllerRun {
       if (s.participant() != "plant") continue;
       plant_seen_ = true;
       if (s.run_id() != run_id_) continue;
-      if (s.state() == msg::PARTICIPANT_RUNNING) plant_running_ = true;
+      if (s.state() == msg::PARTICIPANT_RUNNING) {
+        plant_running_ = true;
+        plant_instance_ = s.instance();
+      }
+      if (plant_instance_ != 0 && s.instance() != plant_instance_) continue;  // not the run's plant
       if (s.state() == msg::PARTICIPANT_DONE) plant_done_ = true;
       if (s.state() == msg::PARTICIPANT_FAILED) {
         fail("the plant failed: " + s.message().to_string());
@@ -330,6 +345,7 @@ class ControllerRun {
   fdds::DataReader* state_reader_ = nullptr;
   fdds::DataReader* arm_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;
+  std::unique_ptr<dds::StatusWatch> status_watch_;
   fdds::DataWriter* command_writer_ = nullptr;
   fdds::DataWriter* diag_writer_ = nullptr;
   fdds::DataWriter* checkpoint_writer_ = nullptr;
@@ -340,6 +356,7 @@ class ControllerRun {
   std::array<msg::JointCommand, supervisor::kMaxCommandDelaySteps + 1> delayed_;
   bool answered_ = false;  // steps_ is the next step to answer
   bool plant_seen_ = false, plant_running_ = false;
+  std::uint64_t plant_instance_ = 0;  // the run's plant (ParticipantStatus.instance)
   ArmSignals arm_;
   JointVector q_d_next_;
   std::uint64_t steps_ = 0;
@@ -355,9 +372,15 @@ int run_controller_node(const ControllerNodeOptions& options) {
   const std::string name = "controller-" + std::to_string(options.joint);
   dds::Participant participant(options.domain, options.profile, "armloop-" + name);
   dds::StatusPublisher status(participant, name);
+  spdlog::debug(
+      "{}: participant up after {:.3f} s", name,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - options.started).count());
   supervisor::ReceivedScenario received;
   try {
     received = supervisor::wait_for_scenario(participant, options.scenario_timeout);
+    spdlog::debug(
+        "{}: scenario after {:.3f} s", name,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - options.started).count());
     if (options.joint < 1 || options.joint > received.cfg.joint_count()) {
       throw ConfigError("--joint " + std::to_string(options.joint) + ": the scenario's arm has " +
                         std::to_string(received.cfg.joint_count()) + " joints");

@@ -78,6 +78,7 @@ class PlantRun {
                               dds::loop_writer_qos());
     status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
                                dds::status_reader_qos());
+    status_watch_ = std::make_unique<dds::StatusWatch>(status_reader_);
     std::random_device rd;
     state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
     gate_ = std::make_unique<CommandGate>(n_, run_id_, cfg_.torque_limit, freerun_);
@@ -116,9 +117,15 @@ class PlantRun {
                                    : "no run start from the supervisor");
     }
     if (joined_late_) {
-      return fail("run " + std::to_string(run_id_) +
-                  " is under way with another plant process: a plant cannot join a run mid-way "
-                  "(the arm's state went with the old one); start a new run");
+      // Reported under run id 0: the run's plant is another process, and this status (same
+      // participant name) must not read as that plant failing.
+      const std::string why =
+          "run " + std::to_string(run_id_) +
+          " is under way with another plant process: a plant cannot join a "
+          "run mid-way (the arm's state went with the old one); start a new run";
+      spdlog::error("plant: {}", why);
+      status_.publish(msg::PARTICIPANT_FAILED, 0, 0, why);
+      return 1;
     }
     status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
     const int rc = freerun_ ? loop_freerun() : loop_lockstep();
@@ -354,13 +361,9 @@ class PlantRun {
   // joint's controller that reports READY again is rejoining (lockstep waits for it). Returns
   // why the run must end, or "".
   std::string watch_peers() {
-    fdds::SampleInfo info;
-    while (status_reader_->take_next_sample(&peer_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {
-        if (info.instance_state == fdds::ALIVE_INSTANCE_STATE) continue;
-        msg::ParticipantStatus key;
-        status_reader_->get_key_value(&key, info.instance_handle);
-        if (key.participant() == "supervisor") {
+    while (status_watch_->next(peer_, gone_)) {
+      if (!gone_.empty()) {
+        if (gone_.name == "supervisor") {
           return "the supervisor vanished at step " + std::to_string(k_) +
                  ": run ended (a real drive would brake here)";
         }
@@ -451,6 +454,8 @@ class PlantRun {
   fdds::DataReader* event_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;
   msg::ParticipantStatus peer_;
+  std::unique_ptr<dds::StatusWatch> status_watch_;
+  dds::StatusWatch::Gone gone_;
   int centralized_ = 0;
   bool started_ = false;
   bool joined_late_ = false;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -66,6 +67,7 @@ class SupervisorRun {
                               dds::event_writer_qos());
     status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
                                dds::status_reader_qos());
+    status_watch_ = std::make_unique<dds::StatusWatch>(status_reader_);
     state_reader_ = p_.reader(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_reader_qos(true));
     command_reader_ = p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
@@ -139,27 +141,33 @@ class SupervisorRun {
     }
     // The plant it starts with: a plant process started again later refuses to join.
     const auto plant = peers_.find("plant");
-    publish_event(msg::EVENT_RUN_START, 0,
-                  plant == peers_.end() ? 0.0 : static_cast<double>(plant->second.last.instance()));
+    plant_instance_ = plant == peers_.end() ? 0 : plant->second.last.instance();
+    publish_event(msg::EVENT_RUN_START, 0, static_cast<double>(plant_instance_));
   }
 
   // Takes status samples; records who is where, and who vanished (liveliness lost).
   void poll_status() {
     msg::ParticipantStatus s;
-    fdds::SampleInfo info;
-    while (status_reader_->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) {
-        // The instance lost its writer: find its name from the key.
-        msg::ParticipantStatus key;
-        status_reader_->get_key_value(&key, info.instance_handle);
-        auto it = peers_.find(key.participant().to_string());
-        if (it != peers_.end() && info.instance_state != fdds::ALIVE_INSTANCE_STATE) {
+    dds::StatusWatch::Gone gone;
+    while (status_watch_->next(s, gone)) {
+      if (!gone.empty()) {
+        if (running_ && gone.name == "plant" && gone.instance != plant_instance_) continue;
+        auto it = peers_.find(gone.name);
+        if (it != peers_.end() && it->second.last.instance() == gone.instance) {
           it->second.vanished = true;
         }
         continue;
       }
       if (s.run_id() != run_id_ && s.state() != msg::PARTICIPANT_STARTING) continue;
-      PeerStatus& peer = peers_[s.participant().to_string()];
+      const std::string name = s.participant().to_string();
+      // Once the run is on, "plant" is the process it started with; another one (started again)
+      // refuses to join by itself and must not stand for it here.
+      if (running_ && name == "plant" && s.instance() != plant_instance_) {
+        spdlog::warn("supervisor: a second plant process (pid {}) showed up; the run keeps pid {}",
+                     s.pid(), peers_["plant"].last.pid());
+        continue;
+      }
+      PeerStatus& peer = peers_[name];
       peer.last = s;
       peer.seen = true;
       peer.vanished = false;
@@ -605,8 +613,10 @@ class SupervisorRun {
   fdds::DataWriter* store_writer_ = nullptr;
   msg::JointCheckpoint checkpoint_;
   bool running_ = false;
+  std::uint64_t plant_instance_ = 0;  // ParticipantStatus.instance of the run's plant
   fdds::DataReader* stats_reader_ = nullptr;
   plant::CommandGate gate_{n_, 0, cfg_.torque_limit, true};  // run id set in the constructor
+  std::unique_ptr<dds::StatusWatch> status_watch_;
   std::map<std::string, PeerStatus> peers_;
   std::vector<StepSamples> steps_;
   std::vector<msg::JointCommand> commands_;

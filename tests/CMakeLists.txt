@@ -125,9 +125,25 @@ add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72
 add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
 add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
 add_test(NAME distributed_monitor COMMAND ${distributed_test} monitor 76)
-# Not registered yet: `distributed_test.sh adversarial` (10^4 bad commands during a run) shows that
-# the plant applies none of them, but the flood can also make the recorder lose legitimate
-# samples and outlast the run; the faults issue fixes that before the case joins ctest.
+# Fault suites (docs/faults.md): processes killed by PID, detection, safe hold, resume. Serial:
+# free-run detection is 3 periods (6 ms), which a parallel build or test next to it would
+# stretch into false losses.
+set(faults_test bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/faults_test.sh
+    ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+add_test(NAME faults_kill_freerun COMMAND ${faults_test} kill_freerun 87 42 4 5)  # 20 kills
+add_test(NAME faults_kill_lockstep COMMAND ${faults_test} kill_lockstep 88)
+add_test(NAME faults_drop_window COMMAND ${faults_test} drop_window 89)
+add_test(NAME faults_plant_kill COMMAND ${faults_test} plant_kill 90)
+add_test(NAME faults_supervisor_kill COMMAND ${faults_test} supervisor_kill 91)
+add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
+set_tests_properties(faults_kill_freerun faults_kill_lockstep faults_drop_window faults_plant_kill
+                     faults_supervisor_kill faults_plant_restart
+                     PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
+# 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
+# record is the in-process one), each counted under its reason.
+add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93)
+set_tests_properties(distributed_adversarial PROPERTIES LABELS "distributed;faults" TIMEOUT 240
+                     RUN_SERIAL TRUE)
 set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)
 add_test(NAME bad_scenarios
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_scenarios_test.sh

@@ -14,9 +14,8 @@
 #   monitor DOMAIN               armloop top --once and armloop echo against a running (lockstep)
 #                                bench
 #   adversarial DOMAIN           10^4 bad commands from a separate participant during a lockstep
-#                                run: 0 applied, 0 crashes, each counted under its reason (not in
-#                                ctest yet: under the flood the recorder can lose samples and the
-#                                injection can outlast the run; see tests/CMakeLists.txt)
+#                                run: 0 applied (the record is the in-process one), 0 crashes,
+#                                each counted under its reason
 set -euo pipefail
 build=$1
 src=$2

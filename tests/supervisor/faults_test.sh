@@ -1,0 +1,267 @@
+#!/usr/bin/env bash
+# Fault suites (docs/faults.md): real processes over Fast DDS on loopback, killed by their PID.
+#   faults_test.sh BUILD_DIR SOURCE_DIR CASE DOMAIN [ARGS]
+# Cases:
+#   kill_freerun DOMAIN SEED RUNS KILLS  RUNS free runs of 7 s, each with KILLS scripted SIGKILLs of
+#                 a controller at seeded random steps, each restarted 0.2 s later: every kill is
+#                 detected within the bound and held, every restart resumes from its checkpoint and
+#                 hands over within the torque-step bound, no NaN, the record is complete
+#   kill_lockstep DOMAIN   a lockstep run with controller 1 killed: lost after the lockstep timeout,
+#                 held, the run completes
+#   drop_window DOMAIN     joint 2's commands dropped for 0.2 s in a free run: lost, held, back
+#   plant_kill DOMAIN      SIGKILL of the plant mid-run: nobody hangs, the supervisor keeps what it
+#                 recorded and says the plant vanished
+#   supervisor_kill DOMAIN SIGKILL of the supervisor mid-run: the plant ends the run itself, the
+#                 controllers follow; a new run on the same domain then works
+#   plant_restart DOMAIN   a second plant started mid-run refuses to join; the run completes
+set -euo pipefail
+build=$1
+src=$2
+case_name=$3
+shift 3
+armloop="$build/supervisor/armloop"
+plant="$build/plant_service/armloop-plant"
+scen="$src/supervisor/scenarios"
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+started=()
+cleanup() {
+  for pid in "${started[@]}"; do kill -KILL "$pid" 2> /dev/null || true; done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+[[ -n ${KEEP:-} ]] && trap "" EXIT
+fail() {
+  echo "faults[$case_name]: FAIL: $*" >&2
+  exit 1
+}
+log() { echo "faults[$case_name]: $*"; }
+summary() { "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+# child_of LAUNCHER NAME: the PID of the launcher's child running NAME (bounded wait).
+child_of() {
+  for _ in $(seq 1 200); do
+    pid=$(ps -o pid=,comm= --ppid "$1" | awk -v n="$2" '$2 == n { print $1; exit }')
+    [[ -n $pid ]] && { echo "$pid"; return 0; }
+    sleep 0.05
+  done
+  return 1
+}
+
+# wait_running DOMAIN: until the plant's first window of loop statistics is out (the run steps).
+wait_running() {
+  "$armloop" echo loop_statistics --domain "$1" --count 1 --duration-s 30 > /dev/null \
+    || fail "the run did not start within 30 s"
+}
+
+# check_run DIR: no NaN in any q or u of the record, the record complete.
+check_run() {
+  "$py" - "$1" << 'PY' || fail "record check: $1"
+import csv, math, re, sys, json
+d = sys.argv[1]
+rows = list(csv.DictReader(open(d + "/record.csv")))
+plant = re.compile(r"^(q|qdot|u|qmeas|qdotmeas)[0-9]+$")  # the arm's and the applied torque
+bad = [(r["t"], c) for r in rows for c, v in r.items()
+       if plant.match(c) and not math.isfinite(float(v))]
+if bad:
+    sys.exit("non-finite values: %s" % bad[:5])
+s = json.load(open(d + "/summary.json"))
+if not s["complete"]:
+    sys.exit("incomplete: %d lost" % s["samples_lost"])
+PY
+}
+
+case $case_name in
+  kill_freerun)
+    domain=$1 seed=$2 runs=$3 kills=$4
+    limit=400 ramp=50
+    detect=()
+    jumps=()
+    for r in $(seq 1 "$runs"); do
+      # Seeded kill times, one per 1.25 s slot (restart 0.2 s later, start-up well within it).
+      "$py" - "$seed" "$r" "$kills" "$limit" "$ramp" > "$tmp/kill-$r.textproto" << 'PY'
+import random, sys
+seed, run, kills, limit, ramp = (int(a) for a in sys.argv[1:])
+rng = random.Random(seed * 1000 + run)
+print('name: "kill-freerun-%d"' % run)
+print('duration_s: %.1f' % (0.6 + 1.25 * kills + 0.4))
+print('reference { paper_eq23 {} }')
+print('events { t_s: 2.0 payload { mass_kg: 8 } }')
+print('controller { joint: 0 neuro_pid { variant: "normalized" initial_gains { omega_rad_s: 10 } } }')
+print('seed: %d' % run)
+print('torque_limit: %d' % limit)
+print('faults {')
+print('  fallback: "hold" ramp_steps: %d checkpoint_period_s: 0.05' % ramp)
+for i in range(kills):
+    t = 0.5 + 1.25 * i + rng.uniform(0.0, 0.5)
+    print('  script { t_s: %.3f joint: %d kill_controller { restart_after_s: 0.2 } }'
+          % (t, rng.choice([1, 2])))
+print('}')
+PY
+      rc=0
+      # UDP: over shared memory a process restarted after SIGKILL took 0.5-2.1 s to discover the
+      # others (docs/faults.md); over UDP 0.1 s.
+      "$armloop" run --mode freerun --profile udp --domain "$domain" "$tmp/kill-$r.textproto" --out "$tmp/run-$r" \
+        --no-figures > "$tmp/run-$r.out" 2>&1 || rc=$?
+      [[ $rc -eq 0 ]] || { tail -20 "$tmp/run-$r.out"; fail "run $r: exit $rc"; }
+      check_run "$tmp/run-$r"
+      resumed=$(grep -c "resumed from the checkpoint of step" "$tmp/run-$r.out" || true)
+      [[ $resumed -eq $kills ]] || fail "run $r: $resumed of $kills restarts resumed from a checkpoint"
+      # Per kill: the joint is lost (in safe hold) within 3 periods of the step the launcher saw
+      # (+2: that step is the plant's as last seen, up to 2 periods old), and the restarted
+      # controller takes over with a first ramp step within 2 limit / (ramp + 1) (+1 N·m: the
+      # fallback's own change).
+      out=$("$py" - "$tmp/run-$r" "$limit" "$ramp" << 'PY'
+import csv, json, sys
+d, limit, ramp = sys.argv[1], float(sys.argv[2]), int(sys.argv[3])
+acts = list(csv.DictReader(open(d + "/faults.csv")))
+faults = json.load(open(d + "/summary.json"))["faults"]
+bound = 2 * limit / (ramp + 1) + 1.0
+kills = [a for a in acts if a["action"] == "kill_controller"]
+restarts = [a for a in acts if a["action"] == "restart_controller"]
+lines = []
+for n, kill in enumerate(kills):
+    j, seen = int(kill["joint"]), int(kill["plant_step"])
+    # The loss covering the kill: the last one of this joint at or before seen + 5.
+    losses = [f for f in faults if f["joint"] == j and f["lost_step"] <= seen + 5]
+    if not losses:
+        sys.exit("joint %d killed at step %d: no loss recorded" % (j, seen))
+    f = losses[-1]
+    back = f["handover_step"]
+    if back is not None and back < seen:
+        sys.exit("joint %d killed at step %d: not held (back at %d)" % (j, seen, back))
+    if f["detect_periods"] != 3:
+        sys.exit("joint %d: detected %d periods after its newest command" % (j, f["detect_periods"]))
+    restart = int(restarts[n]["plant_step"])
+    takeover = [g for g in faults if g["joint"] == j and g["handover_step"] is not None
+                and g["handover_step"] >= restart]
+    if not takeover:
+        sys.exit("joint %d restarted at step %d: no hand-over" % (j, restart))
+    jump = takeover[0]["handover_jump_nm"]
+    if jump > bound:
+        sys.exit("joint %d: hand-over torque step %.2f N·m > %.2f" % (j, jump, bound))
+    lines.append("%d %.4f" % (f["lost_step"] - seen, jump))
+print("\n".join(lines))
+PY
+) || fail "run $r: $out"
+      while read -r dl jp; do
+        detect+=("$dl")
+        jumps+=("$jp")
+      done <<< "$out"
+      log "run $r: $kills kills detected, held, resumed; $(grep -c . "$tmp/run-$r/faults.csv") launcher actions"
+    done
+    "$py" - "${detect[*]}" "${jumps[*]}" << 'PY'
+import statistics, sys
+d = [int(x) for x in sys.argv[1].split()]
+j = [float(x) for x in sys.argv[2].split()]
+print("faults[kill_freerun]: %d kills: detected after the seen step: min %d median %g max %d "
+      "periods; hand-over torque step: median %.3f max %.3f N·m"
+      % (len(d), min(d), statistics.median(d), max(d), statistics.median(j), max(j)))
+PY
+    ;;
+  kill_lockstep)
+    domain=$1
+    "$armloop" run --mode lockstep --domain "$domain" "$scen/fault-kill-restart.textproto" \
+      --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 || { tail -20 "$tmp/run.out"; fail "run failed"; }
+    check_run "$tmp/run"
+    "$py" - "$tmp/run" << 'PY' || fail "lockstep loss"
+import csv, json, sys
+d = sys.argv[1]
+kill = [a for a in csv.DictReader(open(d + "/faults.csv")) if a["action"] == "kill_controller"][0]
+f = [f for f in json.load(open(d + "/summary.json"))["faults"] if f["joint"] == 1][0]
+seen = int(kill["plant_step"])
+# Lockstep: the plant waits for the step's command, so the loss is at the step after the last
+# answered one, whatever the wall time (the lockstep timeout, 0.1 s here).
+if not (seen <= f["lost_step"] <= seen + 2) or f["detect_periods"] != 1:
+    sys.exit("killed at %d, lost at %d (%d periods)" % (seen, f["lost_step"], f["detect_periods"]))
+rows = list(csv.DictReader(open(d + "/record.csv")))
+step = lambda r: round(float(r["t"]) / 0.002)
+held = [float(r["u1"]) for r in rows if f["lost_step"] <= step(r) < f["lost_step"] + 200]
+if len(set(held)) != 1:
+    sys.exit("hold: torque not constant over 0.4 s: %s" % sorted(set(held))[:5])
+print("faults[kill_lockstep]: killed at step %d, lost at step %d, held at %.2f N·m"
+      % (seen, f["lost_step"], held[0]))
+PY
+    ;;
+  drop_window)
+    domain=$1
+    sed -e 's/^name: .*/name: "drop-window"/' \
+      -e 's/^  script .*/  script { t_s: 1.0 joint: 2 drop_commands { duration_s: 0.2 } }/' \
+      "$scen/fault-kill-restart.textproto" > "$tmp/drop.textproto"
+    "$armloop" run --mode freerun --domain "$domain" "$tmp/drop.textproto" --out "$tmp/run" \
+      --no-figures > "$tmp/run.out" 2>&1 || { tail -20 "$tmp/run.out"; fail "run failed"; }
+    check_run "$tmp/run"
+    "$py" - "$tmp/run" << 'PY' || fail "drop window"
+import json, sys
+faults = json.load(open(sys.argv[1] + "/summary.json"))["faults"]
+w = [f for f in faults if f["joint"] == 2 and 500 <= f["lost_step"] <= 505]
+if not w:
+    sys.exit("no loss of joint 2 at the window's start (step 500): %s" % faults)
+f = w[0]
+if f["handover_step"] is None or not (600 <= f["handover_step"] <= 610):
+    sys.exit("joint 2 not back at the window's end (step 600): %s" % f)
+print("faults[drop_window]: joint 2 lost at step %d, back at %d, live at %s"
+      % (f["lost_step"], f["handover_step"], f["live_step"]))
+PY
+    ;;
+  plant_kill | supervisor_kill)
+    domain=$1
+    victim=armloop-plant
+    [[ $case_name == supervisor_kill ]] && victim=armloop-supervi  # comm is 15 characters
+    # 40 s free run: the plant notices the supervisor gone when its discovery lease (3 s) ends.
+    scenario="$scen/payload.textproto"
+    [[ $case_name == supervisor_kill ]] && scenario="$src/tests/supervisor/data/long-40s.textproto"
+    "$armloop" run --mode freerun --domain "$domain" "$scenario" --out "$tmp/run" \
+      --no-figures > "$tmp/run.out" 2>&1 &
+    launcher=$!
+    started+=("$launcher")
+    wait_running "$domain"
+    pid=$(child_of "$launcher" "$victim") || fail "no $victim child"
+    mapfile -t children < <(ps -o pid= --ppid "$launcher" | tr -d ' ')
+    started+=("${children[@]}")
+    kill -KILL "$pid"
+    t0=$SECONDS
+    rc=0
+    wait "$launcher" || rc=$?
+    elapsed=$((SECONDS - t0))
+    [[ $rc -ne 0 ]] || fail "the launcher reported success after $victim was killed"
+    for c in "${children[@]}"; do
+      if kill -0 "$c" 2> /dev/null; then fail "child $c still running"; fi
+    done
+    # The launcher gives a child 5 s before it stops it: ending by themselves means sooner.
+    [[ $elapsed -le 15 ]] || fail "took $elapsed s to end"
+    if [[ $case_name == plant_kill ]]; then
+      grep -q "plant vanished" "$tmp/run.out" || fail "no 'plant vanished' message: $(tail "$tmp/run.out")"
+      steps=$(summary "$tmp/run/summary.json" "d['steps_recorded']")
+      [[ $steps -gt 0 && $steps -lt 2400 ]] || fail "steps_recorded $steps"
+      [[ $(summary "$tmp/run/summary.json" "d['complete']") == False ]] || fail "complete after a plant kill"
+      log "plant killed: all ended in $elapsed s, $steps steps kept in the record"
+    else
+      grep -q "the supervisor vanished at step" "$tmp/run.out" \
+        || fail "the plant did not end the run itself: $(tail "$tmp/run.out")"
+      # Restart: a new run on the same domain is not confused by what the old one left.
+      "$armloop" run --mode lockstep --domain "$domain" "$scen/payload.textproto" --out "$tmp/again" \
+        --no-figures > "$tmp/again.out" 2>&1 || { tail "$tmp/again.out"; fail "the next run failed"; }
+      check_run "$tmp/again"
+      log "supervisor killed: all ended in $elapsed s; the next run on domain $domain completed"
+    fi
+    ;;
+  plant_restart)
+    domain=$1
+    "$armloop" run --mode lockstep --domain "$domain" "$src/tests/supervisor/data/long-40s.textproto" \
+      --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 &
+    launcher=$!
+    started+=("$launcher")
+    wait_running "$domain"
+    rc=0
+    timeout 60 "$plant" --domain "$domain" > "$tmp/second.out" 2>&1 || rc=$?
+    [[ $rc -eq 1 ]] || fail "second plant: exit $rc: $(tail -3 "$tmp/second.out")"
+    grep -q "cannot join a run mid-way" "$tmp/second.out" || fail "message: $(tail -3 "$tmp/second.out")"
+    wait "$launcher" || { tail "$tmp/run.out"; fail "the run failed after a second plant tried to join"; }
+    check_run "$tmp/run"
+    log "a second plant refused: $(grep -o 'run [0-9]* is under way.*' "$tmp/second.out" | head -1)"
+    ;;
+  *)
+    fail "unknown case $case_name"
+    ;;
+esac
