@@ -61,6 +61,9 @@ fdds::DataWriterQos loop_writer_qos() {
   qos.resource_limits().max_instances = 16;
   qos.resource_limits().max_samples_per_instance = 2000;  // 4 s at 500 Hz
   qos.reliability().max_blocking_time = duration(std::chrono::seconds(2));
+  // Heartbeats every 100 ms (Fast DDS: 3 s): after a link outage a reader asks for what it
+  // missed on the next heartbeat, so this bounds the recovery (docs/multi-host.md).
+  qos.reliable_writer_qos().times.heartbeatPeriod = duration(std::chrono::milliseconds(100));
   qos.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return qos;
