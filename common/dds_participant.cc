@@ -112,10 +112,12 @@ Participant::Participant(int domain_id, const std::string& profile, const std::s
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
-  for (auto* w : writers_) publisher_->delete_datawriter(w);
-  for (auto* r : readers_) subscriber_->delete_datareader(r);
+  for (auto& [pub, w] : writers_) pub->delete_datawriter(w);
+  for (auto& [sub, r] : readers_) sub->delete_datareader(r);
   participant_->delete_publisher(publisher_);
   participant_->delete_subscriber(subscriber_);
+  for (auto& [name, pub] : partition_publishers_) participant_->delete_publisher(pub);
+  for (auto& [name, sub] : partition_subscribers_) participant_->delete_subscriber(sub);
   for (auto* f : filtered_) participant_->delete_contentfilteredtopic(f);
   for (auto& [name, t] : topics_) participant_->delete_topic(t);
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -152,15 +154,61 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriter
                                       fdds::DataWriterListener* listener) {
   fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
   if (w == nullptr) throw std::runtime_error("DDS: cannot create a writer on " + topic->get_name());
-  writers_.push_back(w);
+  writers_.emplace_back(publisher_, w);
   return w;
+}
+
+fdds::Publisher* Participant::publisher_in(const std::string& partition) {
+  auto& pub = partition_publishers_[partition];
+  if (pub == nullptr) {
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    qos.partition().push_back(partition.c_str());
+    pub = participant_->create_publisher(qos);
+    if (pub == nullptr) throw std::runtime_error("DDS: cannot create a publisher in " + partition);
+  }
+  return pub;
+}
+
+fdds::Subscriber* Participant::subscriber_in(const std::string& partition) {
+  auto& sub = partition_subscribers_[partition];
+  if (sub == nullptr) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    qos.partition().push_back(partition.c_str());
+    sub = participant_->create_subscriber(qos);
+    if (sub == nullptr) throw std::runtime_error("DDS: cannot create a subscriber in " + partition);
+  }
+  return sub;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                      const std::string& partition) {
+  fdds::Publisher* pub = publisher_in(partition);
+  fdds::DataWriter* w = pub->create_datawriter(topic, qos);
+  if (w == nullptr) {
+    throw std::runtime_error("DDS: cannot create a writer on " + topic->get_name() +
+                             " in partition " + partition + " (not permitted?)");
+  }
+  writers_.emplace_back(pub, w);
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
+                                      const std::string& partition) {
+  fdds::Subscriber* sub = subscriber_in(partition);
+  fdds::DataReader* r = sub->create_datareader(topic, qos);
+  if (r == nullptr) {
+    throw std::runtime_error("DDS: cannot create a reader on " + topic->get_name() +
+                             " in partition " + partition + " (not permitted?)");
+  }
+  readers_.emplace_back(sub, r);
+  return r;
 }
 
 fdds::DataReader* Participant::reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
                                       fdds::DataReaderListener* listener) {
   fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
   if (r == nullptr) throw std::runtime_error("DDS: cannot create a reader on " + topic->get_name());
-  readers_.push_back(r);
+  readers_.emplace_back(subscriber_, r);
   return r;
 }
 

@@ -58,12 +58,21 @@ class Participant {
                            fdds::DataWriterListener* listener = nullptr);
   fdds::DataReader* reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
                            fdds::DataReaderListener* listener = nullptr);
+  // The same in a DDS partition (a publisher or subscriber of its own, made once per name;
+  // "joint-*" matches every partition of that form). Access control can grant a topic per
+  // partition: how a controller's identity is limited to its own joint's commands.
+  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                           const std::string& partition);
+  fdds::DataReader* reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
+                           const std::string& partition);
 
   fdds::DomainParticipant* get() const { return participant_; }
   int domain_id() const { return domain_id_; }
 
  private:
   fdds::Topic* topic_of(const std::string& name, fdds::TopicDataType* type);
+  fdds::Publisher* publisher_in(const std::string& partition);
+  fdds::Subscriber* subscriber_in(const std::string& partition);
 
   int domain_id_;
   fdds::DomainParticipant* participant_ = nullptr;
@@ -71,8 +80,10 @@ class Participant {
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
   std::vector<fdds::ContentFilteredTopic*> filtered_;
-  std::vector<fdds::DataWriter*> writers_;
-  std::vector<fdds::DataReader*> readers_;
+  std::map<std::string, fdds::Publisher*> partition_publishers_;
+  std::map<std::string, fdds::Subscriber*> partition_subscribers_;
+  std::vector<std::pair<fdds::Publisher*, fdds::DataWriter*>> writers_;
+  std::vector<std::pair<fdds::Subscriber*, fdds::DataReader*>> readers_;
 };
 
 }  // namespace armloop::dds

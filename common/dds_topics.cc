@@ -69,6 +69,8 @@ fdds::DataWriterQos loop_writer_qos() {
   return qos;
 }
 
+std::string command_partition(int joint) { return "joint-" + std::to_string(joint); }
+
 fdds::DataWriterQos joint_state_writer_qos() {
   fdds::DataWriterQos qos = loop_writer_qos();
   // Keep last, never blocking: a killed controller's reader stays matched until its participant's

@@ -6,17 +6,23 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <chrono>
+#include <string>
 
 namespace armloop::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-inline constexpr const char* kScenarioTopic = "armloop/scenario";        // RunScenario
-inline constexpr const char* kStatusTopic = "armloop/status";            // ParticipantStatus
-inline constexpr const char* kEventTopic = "armloop/events";             // ScenarioEvent
-inline constexpr const char* kPlantStateTopic = "armloop/plant_state";   // PlantState
-inline constexpr const char* kJointStateTopic = "armloop/joint_state";   // JointState
-inline constexpr const char* kCommandTopic = "armloop/joint_command";    // JointCommand
+inline constexpr const char* kScenarioTopic = "armloop/scenario";       // RunScenario
+inline constexpr const char* kStatusTopic = "armloop/status";           // ParticipantStatus
+inline constexpr const char* kEventTopic = "armloop/events";            // ScenarioEvent
+inline constexpr const char* kPlantStateTopic = "armloop/plant_state";  // PlantState
+inline constexpr const char* kJointStateTopic = "armloop/joint_state";  // JointState
+inline constexpr const char* kCommandTopic = "armloop/joint_command";   // JointCommand
+// Joint i's commands travel in DDS partition "joint-<i>" (one writer per controller, one plant
+// reader per joint), so access control can grant controller i its own joint only; recorders and
+// monitors read every joint's with the wildcard.
+std::string command_partition(int joint);
+inline constexpr const char* kEveryCommandPartition = "joint-*";
 inline constexpr const char* kDiagnosticsTopic = "armloop/diagnostics";  // ControllerDiagnostics
 inline constexpr const char* kCheckpointTopic = "armloop/checkpoint";    // JointCheckpoint
 // The supervisor's copy of each joint's latest checkpoint, which outlives the controller.

@@ -64,8 +64,8 @@ class ControllerRun {
           command_qos,
           3 * std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6))));
     }
-    command_writer_ =
-        p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), command_qos);
+    command_writer_ = p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
+                                command_qos, dds::command_partition(options.joint));
     diag_writer_ = p_.writer(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
                              dds::loop_writer_qos());
     checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),

@@ -34,7 +34,7 @@ CommandGate::CommandGate(int joints, std::uint64_t run_id, std::optional<double>
       freerun_(freerun) {}
 
 Rejection CommandGate::check(std::uint64_t run_id, int joint, std::uint64_t step, double torque,
-                             std::uint64_t writer, std::uint64_t k) {
+                             std::uint64_t writer, std::uint64_t k, int channel_joint) {
   Rejection r = Rejection::kNone;
   const auto j = static_cast<std::size_t>(joint - 1);
   if (run_id != run_id_) {
@@ -49,7 +49,7 @@ Rejection CommandGate::check(std::uint64_t run_id, int joint, std::uint64_t step
     r = Rejection::kFuture;
   } else if (freerun_ ? applied_[j] && step < last_step_[j] : step < k) {
     r = Rejection::kStale;
-  } else if (owned_[j] && owner_[j] != writer) {
+  } else if ((owned_[j] && owner_[j] != writer) || (channel_joint != 0 && joint != channel_joint)) {
     r = Rejection::kForeignWriter;
   }
   if (r != Rejection::kNone) {

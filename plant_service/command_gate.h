@@ -41,8 +41,10 @@ class CommandGate {
 
   // Checks a command (joint 1-based, as on the wire) against plant step k. On acceptance the
   // writer becomes (or stays) the joint's owner and the step its last applied one.
+  // `channel_joint`: the joint whose partition it came in (0: any); another joint's command
+  // there is a foreign writer's.
   Rejection check(std::uint64_t run_id, int joint, std::uint64_t step, double torque,
-                  std::uint64_t writer, std::uint64_t k);
+                  std::uint64_t writer, std::uint64_t k, int channel_joint = 0);
 
   // Joint `joint` (1-based) lost its controller: the next valid writer may own it (the writer of
   // a restarted controller), as EXCLUSIVE ownership passes on when the owner's liveliness lapses.

@@ -1,5 +1,7 @@
 #include "plant_service/plant_node.h"
 
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+
 #include <fastdds/rtps/common/Time_t.h>
 #include <spdlog/spdlog.h>
 
@@ -70,8 +72,18 @@ class PlantRun {
     // the owner's command out of a keep-last history before the gate sees it).
     fdds::DataReaderQos command_qos = dds::loop_reader_qos(true);
     if (freerun_) dds::set_deadline(command_qos, 3 * period());
-    command_reader_ =
-        p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), command_qos);
+    // One reader per joint, each in its joint's partition (access control grants controller i
+    // that partition only); one wait set wakes on any of them.
+    fdds::Topic* command_topic = p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic);
+    command_readers_.reserve(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      command_readers_.push_back(
+          p_.reader(command_topic, command_qos, dds::command_partition(i + 1)));
+      fdds::StatusCondition& c = command_readers_.back()->get_statuscondition();
+      c.set_enabled_statuses(fdds::StatusMask::data_available());
+      waitset_.attach_condition(c);
+    }
+    active_.reserve(static_cast<std::size_t>(n_));
     event_reader_ = p_.reader(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
                               dds::event_reader_qos());
     stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
@@ -91,22 +103,21 @@ class PlantRun {
     // Ready: every controller's command writer and state reader, and the supervisor, matched.
     const bool matched = dds::wait_until(
         [&] {
-          return subscription_matches(command_reader_) >= n_ &&
-                 publication_matches(joint_writer_) >= n_ &&
+          return command_writers_matched() == n_ && publication_matches(joint_writer_) >= n_ &&
                  publication_matches(state_writer_) >= 1 + centralized_;
         },
         [] { return stop_requested(); }, options_.ready_timeout);
     if (!matched) {
-      return fail(stop_requested() ? "stopped before the run started"
-                                   : "not every controller matched within " +
-                                         std::to_string(options_.ready_timeout.count() / 1000) +
-                                         " s: command writers " +
-                                         std::to_string(subscription_matches(command_reader_)) +
-                                         "/" + std::to_string(n_) + ", joint-state readers " +
-                                         std::to_string(publication_matches(joint_writer_)) + "/" +
-                                         std::to_string(n_) + ", plant-state readers " +
-                                         std::to_string(publication_matches(state_writer_)) + "/" +
-                                         std::to_string(1 + centralized_));
+      return fail(stop_requested()
+                      ? "stopped before the run started"
+                      : "not every controller matched within " +
+                            std::to_string(options_.ready_timeout.count() / 1000) +
+                            " s: command writers " + std::to_string(command_writers_matched()) +
+                            "/" + std::to_string(n_) + ", joint-state readers " +
+                            std::to_string(publication_matches(joint_writer_)) + "/" +
+                            std::to_string(n_) + ", plant-state readers " +
+                            std::to_string(publication_matches(state_writer_)) + "/" +
+                            std::to_string(1 + centralized_));
     }
     status_.publish(msg::PARTICIPANT_READY, run_id_);
     spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
@@ -229,21 +240,24 @@ class PlantRun {
   // accepted command for step k.
   void take_commands(std::uint64_t k, std::uint32_t& have_mask) {
     fdds::SampleInfo info;
-    while (command_reader_->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const std::uint64_t step = command_.step();
-      if (gate_->check(command_.run_id(), command_.joint(), step, command_.torque(),
-                       dds::writer_id(info.publication_handle), k) != Rejection::kNone) {
-        continue;
+    for (int channel = 1; channel <= n_; ++channel) {
+      fdds::DataReader* reader = command_readers_[static_cast<std::size_t>(channel - 1)];
+      while (reader->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        const std::uint64_t step = command_.step();
+        if (gate_->check(command_.run_id(), command_.joint(), step, command_.torque(),
+                         dds::writer_id(info.publication_handle), k, channel) != Rejection::kNone) {
+          continue;
+        }
+        const int j = command_.joint() - 1;
+        hold_.command(j, step, command_.torque());
+        if (step == k) {
+          have_mask |= 1u << j;
+          stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
+                             1e-3);
+        }
+        if (freerun_) stats_.add_command_age(k - step);
       }
-      const int j = command_.joint() - 1;
-      hold_.command(j, step, command_.torque());
-      if (step == k) {
-        have_mask |= 1u << j;
-        stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
-                           1e-3);
-      }
-      if (freerun_) stats_.add_command_age(k - step);
     }
   }
 
@@ -298,7 +312,7 @@ class PlantRun {
           spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
                        options_.soft_timeout.count());
         }
-        command_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(1)));
+        waitset_.wait(active_, to_duration(std::chrono::milliseconds(1)));
       }
       rejoining_ &= ~have;
       advance(k_);
@@ -335,6 +349,13 @@ class PlantRun {
           break;
       }
     }
+  }
+
+  // Joints whose partition has at least one command writer matched (its controller).
+  int command_writers_matched() const {
+    int n = 0;
+    for (fdds::DataReader* r : command_readers_) n += subscription_matches(r) >= 1 ? 1 : 0;
+    return n;
   }
 
   static std::string joints_of(std::uint32_t mask) {
@@ -450,7 +471,9 @@ class PlantRun {
   fdds::DataWriter* state_writer_ = nullptr;
   fdds::DataWriter* joint_writer_ = nullptr;
   fdds::DataWriter* stats_writer_ = nullptr;
-  fdds::DataReader* command_reader_ = nullptr;
+  std::vector<fdds::DataReader*> command_readers_;  // [i]: joint i + 1's partition
+  fdds::WaitSet waitset_;
+  fdds::ConditionSeq active_;
   fdds::DataReader* event_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;
   msg::ParticipantStatus peer_;

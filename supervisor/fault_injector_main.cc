@@ -31,7 +31,13 @@ int main(int argc, char** argv) {
   cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
   cli::add_dds_flags(app, domain, profile);
   app.add_option("--count", count, "Samples to write")->check(CLI::PositiveNumber);
-  app.add_option("--joint", joint, "The joint to attack")->check(CLI::Range(1, 16));
+  int as_joint = 0;
+  app.add_option("--joint", joint, "The joint to attack (its command partition)")
+      ->check(CLI::Range(1, 16));
+  app.add_option("--as-joint", as_joint,
+                 "The joint field to write (default: --joint); another joint's is a second "
+                 "writer's command to the plant")
+      ->check(CLI::Range(1, 16));
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
   return cli::run_service("armloop-fault-injector", [&] {
@@ -44,7 +50,10 @@ int main(int argc, char** argv) {
         p.reader(p.topic<msg::PlantStatePubSubType>(armloop::dds::kPlantStateTopic), watch);
     fdds::DataWriterQos wq = armloop::dds::loop_writer_qos();
     wq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;  // every sample reaches the plant
-    auto* writer = p.writer(p.topic<msg::JointCommandPubSubType>(armloop::dds::kCommandTopic), wq);
+    // In the attacked joint's partition, where its plant reader listens (an identity without
+    // the grant for that partition cannot even create this writer).
+    auto* writer = p.writer(p.topic<msg::JointCommandPubSubType>(armloop::dds::kCommandTopic), wq,
+                            armloop::dds::command_partition(joint));
 
     msg::RunScenario sc;
     if (!armloop::dds::wait_until([&] { return armloop::dds::take_valid(scenario_r, sc); },
@@ -74,7 +83,7 @@ int main(int argc, char** argv) {
       }
       const int kind = static_cast<int>(i % 8);
       c.run_id(sc.run_id());
-      c.joint(static_cast<std::uint16_t>(joint));
+      c.joint(static_cast<std::uint16_t>(as_joint != 0 ? as_joint : joint));
       c.step(k);
       c.torque(1.0);
       switch (kind) {

@@ -19,8 +19,9 @@
 #   intruder DOMAIN      during a secured run, a participant without a valid identity (the udp
 #                        profile; and one with a certificate of another CA) receives 0 samples; its
 #                        commands change nothing (the record is the in-process one); the read-only
-#                        identity cannot create a command writer; controller 1's identity can write
-#                        joint 2's commands (one topic for all joints) but the plant refuses them
+#                        identity cannot create a command writer; controller 1's identity cannot
+#                        write into joint 2's partition, and joint-2 commands it writes into its
+#                        own are refused by the plant
 set -euo pipefail
 build=$(cd "$1" && pwd)
 src=$(cd "$2" && pwd)
@@ -325,10 +326,19 @@ PY
     [[ $rc -ne 0 ]] || fail "the monitor identity wrote commands"
     grep -q "cannot create a writer on armloop/joint_command" "$tmp/inject-monitor.log" \
       || fail "monitor injector: $(tail -2 "$tmp/inject-monitor.log")"
-    # Controller 1's identity writing joint 2's commands: access control lets it (one topic for
-    # every joint, docs/multi-host.md); the plant's command gate refuses every one.
+    # Controller 1's identity may not write into joint 2's partition: access control refuses
+    # the writer (joint commands travel in partition joint-<i>, granted to controller i only).
+    rc=0
     ip netns exec "$(hosts_ns_of x2)" timeout 60 "$injector" --domain "$domain" \
       --profile "$tmp/pki/controller-1/secure.xml" --count 200 --joint 2 \
+      > "$tmp/inject-c1-2.log" 2>&1 || rc=$?
+    [[ $rc -ne 0 ]] || fail "controller 1's identity wrote into joint 2's partition"
+    grep -q "cannot create a writer on armloop/joint_command in partition joint-2" "$tmp/inject-c1-2.log" \
+      || fail "controller-1 injector on joint 2: $(tail -2 "$tmp/inject-c1-2.log")"
+    # In its own partition it may write, but a joint-2 command there is a foreign writer's to
+    # the plant: all 200 refused (--as-joint: the joint field it writes).
+    ip netns exec "$(hosts_ns_of x2)" timeout 60 "$injector" --domain "$domain" \
+      --profile "$tmp/pki/controller-1/secure.xml" --count 200 --joint 1 --as-joint 2 \
       > "$tmp/inject-c1.json" 2> "$tmp/inject-c1.log" || fail "controller-1 injector failed"
     for pid in "${echo_pids[@]}"; do wait "$pid" || fail "a watcher failed (exit $?)"; done
     bench_wait || fail "the secured run failed with intruders around"
@@ -351,8 +361,8 @@ PY
       "no identity 0, identity of another CA 0, the bench's monitor identity $n_mon"
     log "unauthenticated injector: never got the scenario, wrote nothing; read-only identity:" \
       "cannot create a command writer (access control)"
-    log "controller 1's identity wrote 200 bad commands for joint 2: delivered (not an access" \
-      "control matter), all refused by the plant's gate: $(summary "$tmp/run/summary.json" "d['rejected']")"
+    log "controller 1's identity: no writer in joint 2's partition (access control); 200 joint-2" \
+      "commands in its own partition all refused by the plant's gate: $(summary "$tmp/run/summary.json" "d['rejected']")"
     ;;
   *)
     fail "unknown case"

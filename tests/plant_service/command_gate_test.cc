@@ -37,6 +37,24 @@ TEST(CommandGateTest, LockstepAcceptsOnlyTheCurrentStepFromTheOwner) {
   }
 }
 
+TEST(CommandGateTest, AJointsCommandInAnotherJointsPartitionIsAForeignWriters) {
+  CommandGate g(2, kRun, std::nullopt, false);
+  EXPECT_EQ(g.check(kRun, 2, 0, 1.0, kIntruder, 0, 1), Rejection::kForeignWriter);
+  EXPECT_EQ(g.check(kRun, 1, 0, 1.0, kOwner, 0, 1), Rejection::kNone);
+  EXPECT_EQ(g.check(kRun, 3, 0, 1.0, kOwner, 0, 1), Rejection::kJoint);  // range first
+  // Joint 2 is still free: the refused sample did not make its writer the owner.
+  EXPECT_EQ(g.check(kRun, 2, 0, 1.0, kOwner + 5, 0, 2), Rejection::kNone);
+}
+
+TEST(CommandGateTest, AReleasedJointPassesToItsNextWriter) {
+  CommandGate g(2, kRun, std::nullopt, true);
+  EXPECT_EQ(g.check(kRun, 1, 0, 1.0, kOwner, 0), Rejection::kNone);
+  EXPECT_EQ(g.check(kRun, 1, 1, 1.0, kIntruder, 1), Rejection::kForeignWriter);
+  g.release(1);  // the owner was lost (safe hold)
+  EXPECT_EQ(g.check(kRun, 1, 2, 1.0, kIntruder, 2), Rejection::kNone);
+  EXPECT_EQ(g.check(kRun, 1, 3, 1.0, kOwner, 3), Rejection::kForeignWriter);
+}
+
 TEST(CommandGateTest, TheScenarioLimitReplacesTheHardOne) {
   CommandGate g(1, kRun, 50.0, false);
   EXPECT_EQ(g.check(kRun, 1, 0, 50.0, kOwner, 0), Rejection::kNone);
