@@ -382,6 +382,12 @@ class PlantRun {
   // joint's controller that reports READY again is rejoining (lockstep waits for it). Returns
   // why the run must end, or "".
   std::string watch_peers() {
+    // The recorder's PlantState reader gone (unmatched: its participant's lease ran out) is the
+    // supervisor gone as well, whichever of the two Fast DDS reports first.
+    if (publication_matches(state_writer_) < 1 + centralized_) {
+      return "the supervisor vanished at step " + std::to_string(k_) +
+             " (its state reader is gone): run ended (a real drive would brake here)";
+    }
     while (status_watch_->next(peer_, gone_)) {
       if (!gone_.empty()) {
         if (gone_.name == "supervisor") {

@@ -81,7 +81,7 @@ std::uint32_t SafeHold::apply(std::uint64_t k, const JointVector& qdot, JointVec
   for (int j = 0; j < n_; ++j) {
     const auto u = static_cast<std::size_t>(j);
     const std::uint32_t bit = 1u << j;
-    const JointMode before = mode_[u];
+    const JointMode before = reported_[u];  // as of the last apply (lose() may have changed it)
     // A command is current if it answers this step (lockstep) or is younger than the loss
     // bound (free-run).
     const bool current = freerun_ ? k < last_step_[u] + p_.loss_after_steps : (fresh_ & bit) != 0;
@@ -121,6 +121,7 @@ std::uint32_t SafeHold::apply(std::uint64_t k, const JointVector& qdot, JointVec
     if (!std::isfinite(t)) t = 0.0;
     tau[j] = std::clamp(t, -p_.torque_limit, p_.torque_limit);
     if (mode_[u] != before) changed |= bit;
+    reported_[u] = mode_[u];
   }
   applied_ = tau;
   fresh_ = 0;

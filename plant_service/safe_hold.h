@@ -50,7 +50,7 @@ class SafeHold {
 
   // The torque to apply over [t_k, t_k+1) for every joint, given the true joint rates (the brake
   // acts on the drive's real velocity). Runs free-run detection first. Returns the joints whose
-  // mode changed at this step (bit j), for the node to log and record.
+  // mode changed since the previous apply (bit j; a lose() counts), for the node to log.
   std::uint32_t apply(std::uint64_t k, const JointVector& qdot, JointVector& tau);
 
   JointMode mode(int j) const { return mode_[static_cast<std::size_t>(j)]; }
@@ -73,6 +73,7 @@ class SafeHold {
   bool freerun_;
   using PerJoint = std::array<std::uint64_t, kMaxJoints>;
   std::array<JointMode, kMaxJoints> mode_{};
+  std::array<JointMode, kMaxJoints> reported_{};  // mode_ as of the last apply()
   PerJoint last_step_{}, lost_at_{}, handover_at_{}, losses_{};
   JointVector commanded_;         // the newest accepted command's torque
   JointVector applied_;           // the torque applied at the previous step

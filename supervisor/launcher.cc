@@ -284,8 +284,10 @@ int launch_distributed(const LaunchOptions& o) {
       break;
     }
     if (!children[supervisor].running) {
-      // The supervisor is done: the others end on their own right after; then stop stragglers.
-      if (!wait_all(children, std::chrono::seconds(5))) signal_all(children, SIGINT);
+      // The supervisor is done: the others end on their own right after (if it died, once they
+      // notice: its discovery lease, 3 s, plus a write blocked on its dead reader, ≤ 2 s); then
+      // stop stragglers.
+      if (!wait_all(children, std::chrono::seconds(8))) signal_all(children, SIGINT);
       break;
     }
     // A pending fault is applied within a millisecond of its step (0.5 period at 500 Hz).

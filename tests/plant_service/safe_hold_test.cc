@@ -85,6 +85,17 @@ TEST(SafeHoldTest, HoldKeepsTheLastTorqueForABoundedTimeThenBrakes) {
   }
 }
 
+TEST(SafeHoldTest, ALockstepLossIsReportedByTheNextApply) {
+  SafeHold h(params(Fallback::kBrake), 2, false);
+  JointVector tau;
+  h.command(0, 0, 1.0);
+  h.command(1, 0, 1.0);
+  EXPECT_EQ(h.apply(0, rates(0, 0), tau), 0u);
+  h.lose(1, 1);
+  EXPECT_EQ(h.apply(1, rates(0, 0), tau), 2u);  // joint 2 changed: lost
+  EXPECT_EQ(h.apply(2, rates(0, 0), tau), 0u);
+}
+
 TEST(SafeHoldTest, ZeroAppliesNoTorque) {
   SafeHold h(params(Fallback::kZero), 2, false);
   JointVector tau;

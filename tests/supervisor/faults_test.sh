@@ -2,12 +2,12 @@
 # Fault suites (docs/faults.md): real processes over Fast DDS on loopback, killed by their PID.
 #   faults_test.sh BUILD_DIR SOURCE_DIR CASE DOMAIN [ARGS]
 # Cases:
-#   kill_freerun DOMAIN SEED RUNS KILLS  RUNS free runs of 7 s, each with KILLS scripted SIGKILLs of
+#   kill_freerun DOMAIN SEED RUNS KILLS  RUNS free runs (2 s per kill), each with KILLS scripted SIGKILLs of
 #                 a controller at seeded random steps, each restarted 0.2 s later: every kill is
 #                 detected within the bound and held, every restart resumes from its checkpoint and
 #                 hands over within the torque-step bound, no NaN, the record is complete
-#   kill_lockstep DOMAIN   a lockstep run with controller 1 killed: lost after the lockstep timeout,
-#                 held, the run completes
+#   kill_lockstep DOMAIN   a 20 s lockstep run with controller 1 killed: lost after the lockstep
+#                 timeout, held, back (resumed) after its restart, the run completes
 #   drop_window DOMAIN     joint 2's commands dropped for 0.2 s in a free run: lost, held, back
 #   plant_kill DOMAIN      SIGKILL of the plant mid-run: nobody hangs, the supervisor keeps what it
 #                 recorded and says the plant vanished
@@ -78,13 +78,14 @@ case $case_name in
     detect=()
     jumps=()
     for r in $(seq 1 "$runs"); do
-      # Seeded kill times, one per 1.25 s slot (restart 0.2 s later, start-up well within it).
+      # Seeded kill times, one per 2 s slot: restart 0.2 s later; a restarted process took up to
+      # 1.3 s to resume under AddressSanitizer, and must have before the next kill.
       "$py" - "$seed" "$r" "$kills" "$limit" "$ramp" > "$tmp/kill-$r.textproto" << 'PY'
 import random, sys
 seed, run, kills, limit, ramp = (int(a) for a in sys.argv[1:])
 rng = random.Random(seed * 1000 + run)
 print('name: "kill-freerun-%d"' % run)
-print('duration_s: %.1f' % (0.6 + 1.25 * kills + 0.4))
+print('duration_s: %.1f' % (0.5 + 2.0 * kills + 1.0))
 print('reference { paper_eq23 {} }')
 print('events { t_s: 2.0 payload { mass_kg: 8 } }')
 print('controller { joint: 0 neuro_pid { variant: "normalized" initial_gains { omega_rad_s: 10 } } }')
@@ -93,7 +94,7 @@ print('torque_limit: %d' % limit)
 print('faults {')
 print('  fallback: "hold" ramp_steps: %d checkpoint_period_s: 0.05' % ramp)
 for i in range(kills):
-    t = 0.5 + 1.25 * i + rng.uniform(0.0, 0.5)
+    t = 0.5 + 2.0 * i + rng.uniform(0.0, 0.5)
     print('  script { t_s: %.3f joint: %d kill_controller { restart_after_s: 0.2 } }'
           % (t, rng.choice([1, 2])))
 print('}')
@@ -161,8 +162,13 @@ PY
     ;;
   kill_lockstep)
     domain=$1
-    "$armloop" run --mode lockstep --domain "$domain" "$scen/fault-kill-restart.textproto" \
+    # UDP: see kill_freerun (over shared memory the restarted controller once never found the
+    # others within the run).
+    # 20 s (10^4 steps, a few seconds of lockstep): time for the restarted controller to rejoin.
+    sed -e 's/^duration_s: .*/duration_s: 20/' "$scen/fault-kill-restart.textproto" > "$tmp/kl.textproto"
+    "$armloop" run --mode lockstep --profile udp --domain "$domain" "$tmp/kl.textproto" \
       --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 || { tail -20 "$tmp/run.out"; fail "run failed"; }
+    grep -q "resumed from the checkpoint of step" "$tmp/run.out" || fail "controller 1 did not resume"
     check_run "$tmp/run"
     "$py" - "$tmp/run" << 'PY' || fail "lockstep loss"
 import csv, json, sys
@@ -177,10 +183,15 @@ if not (seen <= f["lost_step"] <= seen + 2) or f["detect_periods"] != 1:
 rows = list(csv.DictReader(open(d + "/record.csv")))
 step = lambda r: round(float(r["t"]) / 0.002)
 held = [float(r["u1"]) for r in rows if f["lost_step"] <= step(r) < f["lost_step"] + 200]
+back = f["handover_step"]
+if back is None or f["live_step"] is None:
+    sys.exit("joint 1 not handed back: %s" % f)
+held = held[: back - f["lost_step"]]
 if len(set(held)) != 1:
-    sys.exit("hold: torque not constant over 0.4 s: %s" % sorted(set(held))[:5])
-print("faults[kill_lockstep]: killed at step %d, lost at step %d, held at %.2f N·m"
-      % (seen, f["lost_step"], held[0]))
+    sys.exit("hold: torque not constant while held: %s" % sorted(set(held))[:5])
+print("faults[kill_lockstep]: killed at step %d, lost at step %d, held at %.2f N·m, back at step "
+      "%d (torque step %.3f N·m), live at %d"
+      % (seen, f["lost_step"], held[0], back, f["handover_jump_nm"], f["live_step"]))
 PY
     ;;
   drop_window)
@@ -211,7 +222,9 @@ PY
     # 40 s free run: the plant notices the supervisor gone when its discovery lease (3 s) ends.
     scenario="$scen/payload.textproto"
     [[ $case_name == supervisor_kill ]] && scenario="$src/tests/supervisor/data/long-40s.textproto"
-    "$armloop" run --mode freerun --domain "$domain" "$scenario" --out "$tmp/run" \
+    # UDP, as the kill suites: over shared memory a killed process's readers stalled their
+    # writers at every heartbeat until its lease ran out (docs/faults.md).
+    "$armloop" run --mode freerun --profile udp --domain "$domain" "$scenario" --out "$tmp/run" \
       --no-figures > "$tmp/run.out" 2>&1 &
     launcher=$!
     started+=("$launcher")
@@ -228,8 +241,8 @@ PY
     for c in "${children[@]}"; do
       if kill -0 "$c" 2> /dev/null; then fail "child $c still running"; fi
     done
-    # The launcher gives a child 5 s before it stops it: ending by themselves means sooner.
-    [[ $elapsed -le 15 ]] || fail "took $elapsed s to end"
+    # The launcher gives a child 8 s before it stops it: ending by themselves means sooner.
+    [[ $elapsed -le 20 ]] || fail "took $elapsed s to end"
     if [[ $case_name == plant_kill ]]; then
       grep -q "plant vanished" "$tmp/run.out" || fail "no 'plant vanished' message: $(tail "$tmp/run.out")"
       steps=$(summary "$tmp/run/summary.json" "d['steps_recorded']")
