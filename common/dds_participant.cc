@@ -91,7 +91,7 @@ Participant::Participant(int domain_id, const std::string& profile, const std::s
     throw ConfigError("--domain " + std::to_string(domain_id) + ": must be within 0..232");
   }
   load_profiles_once(profile_file(profile));
-  registerarmloopTypes();  // TypeObjects for the content filters (idempotent)
+  registerarmloopTypes();  // TypeObjects: generic DDS tools can introspect the types (idempotent)
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("armloop", qos) != ReturnCode_t::RETCODE_OK) {
@@ -118,7 +118,6 @@ Participant::~Participant() {
   participant_->delete_subscriber(subscriber_);
   for (auto& [name, pub] : partition_publishers_) participant_->delete_publisher(pub);
   for (auto& [name, sub] : partition_subscribers_) participant_->delete_subscriber(sub);
-  for (auto* f : filtered_) participant_->delete_contentfilteredtopic(f);
   for (auto& [name, t] : topics_) participant_->delete_topic(t);
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
@@ -135,19 +134,6 @@ fdds::Topic* Participant::topic_of(const std::string& name, fdds::TopicDataType*
   if (t == nullptr) throw std::runtime_error("DDS: cannot create the topic " + name);
   topics_[name] = t;
   return t;
-}
-
-fdds::ContentFilteredTopic* Participant::filtered(fdds::Topic* topic, const std::string& name,
-                                                  const std::string& expression,
-                                                  const std::vector<std::string>& parameters) {
-  fdds::ContentFilteredTopic* f =
-      participant_->create_contentfilteredtopic(name, topic, expression, parameters);
-  if (f == nullptr) {
-    throw std::runtime_error("DDS: cannot create the content filter '" + expression + "' on " +
-                             topic->get_name());
-  }
-  filtered_.push_back(f);
-  return f;
 }
 
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,

@@ -9,7 +9,6 @@
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -49,11 +48,6 @@ class Participant {
   fdds::Topic* topic(const std::string& name) {
     return topic_of(name, new PubSubType());
   }
-  // A content-filtered view of `topic`, e.g. "joint = %0" with {"2"}.
-  fdds::ContentFilteredTopic* filtered(fdds::Topic* topic, const std::string& name,
-                                       const std::string& expression,
-                                       const std::vector<std::string>& parameters);
-
   fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
                            fdds::DataWriterListener* listener = nullptr);
   fdds::DataReader* reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
@@ -79,7 +73,6 @@ class Participant {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, fdds::Topic*> topics_;
-  std::vector<fdds::ContentFilteredTopic*> filtered_;
   std::map<std::string, fdds::Publisher*> partition_publishers_;
   std::map<std::string, fdds::Subscriber*> partition_subscribers_;
   std::vector<std::pair<fdds::Publisher*, fdds::DataWriter*>> writers_;

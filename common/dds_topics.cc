@@ -69,7 +69,7 @@ fdds::DataWriterQos loop_writer_qos() {
   return qos;
 }
 
-std::string command_partition(int joint) { return "joint-" + std::to_string(joint); }
+std::string joint_partition(int joint) { return "joint-" + std::to_string(joint); }
 
 fdds::DataWriterQos joint_state_writer_qos() {
   fdds::DataWriterQos qos = loop_writer_qos();

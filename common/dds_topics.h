@@ -18,11 +18,13 @@ inline constexpr const char* kEventTopic = "armloop/events";            // Scena
 inline constexpr const char* kPlantStateTopic = "armloop/plant_state";  // PlantState
 inline constexpr const char* kJointStateTopic = "armloop/joint_state";  // JointState
 inline constexpr const char* kCommandTopic = "armloop/joint_command";   // JointCommand
-// Joint i's commands travel in DDS partition "joint-<i>" (one writer per controller, one plant
-// reader per joint), so access control can grant controller i its own joint only; recorders and
-// monitors read every joint's with the wildcard.
-std::string command_partition(int joint);
-inline constexpr const char* kEveryCommandPartition = "joint-*";
+// Joint i's state and commands travel in DDS partition "joint-<i>": the plant writes joint i's
+// JointState and reads its JointCommands there, controller i reads and writes there only, so
+// access control can grant controller i its own joint alone; recorders and monitors read every
+// joint's with the wildcard. (Partitions, not a content filter on joint: Fast DDS 2.9 crashed in
+// writer-side filtering when a controller's filtered reader came back after a restart.)
+std::string joint_partition(int joint);
+inline constexpr const char* kEveryJointPartition = "joint-*";
 inline constexpr const char* kDiagnosticsTopic = "armloop/diagnostics";  // ControllerDiagnostics
 inline constexpr const char* kCheckpointTopic = "armloop/checkpoint";    // JointCheckpoint
 // The supervisor's copy of each joint's latest checkpoint, which outlives the controller.

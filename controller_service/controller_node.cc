@@ -47,13 +47,12 @@ class ControllerRun {
     centralized_ = cfg_.controllers[static_cast<std::size_t>(i_)].kind ==
                    supervisor::ControllerSpec::Kind::kComputedTorque;
 
+    // Its own joint's partition only: the scheme is decentralized (docs/interfaces.md).
     fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
-    own_joint_ =
-        p_.filtered(joint_topic, "armloop/joint_state/joint" + std::to_string(options.joint),
-                    "joint = %0", {std::to_string(options.joint)});
     // Every state, in order (keep all): the controller's delay lines (eq. 2) need consecutive
     // steps, and in freerun a late answer is still recorded; the plant uses the newest one.
-    state_reader_ = p_.reader(own_joint_, dds::loop_reader_qos(true));
+    state_reader_ =
+        p_.reader(joint_topic, dds::loop_reader_qos(true), dds::joint_partition(options.joint));
     if (centralized_) {
       arm_reader_ = p_.reader(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_reader_qos(true));
@@ -65,7 +64,7 @@ class ControllerRun {
           3 * std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6))));
     }
     command_writer_ = p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
-                                command_qos, dds::command_partition(options.joint));
+                                command_qos, dds::joint_partition(options.joint));
     diag_writer_ = p_.writer(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
                              dds::loop_writer_qos());
     checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
@@ -341,7 +340,6 @@ class ControllerRun {
   int i_;
   std::unique_ptr<JointController> controller_;
   bool centralized_ = false;
-  fdds::ContentFilteredTopic* own_joint_ = nullptr;
   fdds::DataReader* state_reader_ = nullptr;
   fdds::DataReader* arm_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;

@@ -22,7 +22,8 @@ foreach(idl ${ARMLOOP_IDL_FILES})
   list(APPEND idl_headers ${hdrs})
 endforeach()
 
-# -typeobject: the TypeObjects are what Fast DDS's SQL content filter needs (joint = %0).
+# -typeobject: TypeObjects travel with discovery, so generic DDS tools can introspect the types.
+# (They were first for an SQL content filter on joint; partitions replaced it: docs/interfaces.md.)
 # Generated code is not ours: no -Werror on it, and its headers are SYSTEM for consumers.
 add_library(dds_types ${idl_sources})
 add_library(armloop::dds_types ALIAS dds_types)

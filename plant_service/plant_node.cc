@@ -66,8 +66,12 @@ class PlantRun {
         stats_(cfg_.steps, n_) {
     state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_writer_qos());
-    joint_writer_ = p_.writer(p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic),
-                              dds::joint_state_writer_qos());
+    fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
+    joint_writers_.reserve(static_cast<std::size_t>(n_));
+    for (int i = 0; i < n_; ++i) {
+      joint_writers_.push_back(
+          p_.writer(joint_topic, dds::joint_state_writer_qos(), dds::joint_partition(i + 1)));
+    }
     // Keep all: every command is taken and checked (a flood on a joint's instance cannot push
     // the owner's command out of a keep-last history before the gate sees it).
     fdds::DataReaderQos command_qos = dds::loop_reader_qos(true);
@@ -78,7 +82,7 @@ class PlantRun {
     command_readers_.reserve(static_cast<std::size_t>(n_));
     for (int i = 0; i < n_; ++i) {
       command_readers_.push_back(
-          p_.reader(command_topic, command_qos, dds::command_partition(i + 1)));
+          p_.reader(command_topic, command_qos, dds::joint_partition(i + 1)));
       fdds::StatusCondition& c = command_readers_.back()->get_statuscondition();
       c.set_enabled_statuses(fdds::StatusMask::data_available());
       waitset_.attach_condition(c);
@@ -103,7 +107,7 @@ class PlantRun {
     // Ready: every controller's command writer and state reader, and the supervisor, matched.
     const bool matched = dds::wait_until(
         [&] {
-          return command_writers_matched() == n_ && publication_matches(joint_writer_) >= n_ &&
+          return command_writers_matched() == n_ && joint_readers_matched() == n_ &&
                  publication_matches(state_writer_) >= 1 + centralized_;
         },
         [] { return stop_requested(); }, options_.ready_timeout);
@@ -114,8 +118,8 @@ class PlantRun {
                             std::to_string(options_.ready_timeout.count() / 1000) +
                             " s: command writers " + std::to_string(command_writers_matched()) +
                             "/" + std::to_string(n_) + ", joint-state readers " +
-                            std::to_string(publication_matches(joint_writer_)) + "/" +
-                            std::to_string(n_) + ", plant-state readers " +
+                            std::to_string(joint_readers_matched()) + "/" + std::to_string(n_) +
+                            ", plant-state readers " +
                             std::to_string(publication_matches(state_writer_)) + "/" +
                             std::to_string(1 + centralized_));
     }
@@ -229,7 +233,7 @@ class PlantRun {
       joint_.step(static_cast<std::uint32_t>(k));
       joint_.q(q_meas_[i]);
       joint_.qdot(qdot_meas_[i]);
-      joint_writer_->write(&joint_);
+      joint_writers_[static_cast<std::size_t>(i)]->write(&joint_);
     }
   }
 
@@ -352,6 +356,12 @@ class PlantRun {
   }
 
   // Joints whose partition has at least one command writer matched (its controller).
+  int joint_readers_matched() const {
+    int n = 0;
+    for (fdds::DataWriter* w : joint_writers_) n += publication_matches(w) >= 1 ? 1 : 0;
+    return n;
+  }
+
   int command_writers_matched() const {
     int n = 0;
     for (fdds::DataReader* r : command_readers_) n += subscription_matches(r) >= 1 ? 1 : 0;
@@ -374,7 +384,7 @@ class PlantRun {
       joint_.step(static_cast<std::uint32_t>(k_));
       joint_.q(q_meas_[i]);
       joint_.qdot(qdot_meas_[i]);
-      joint_writer_->write(&joint_);
+      joint_writers_[static_cast<std::size_t>(i)]->write(&joint_);
     }
   }
 
@@ -475,7 +485,7 @@ class PlantRun {
   std::uint32_t rejoining_ = 0;             // lockstep: lost joints whose controller is back
   LoopStatisticsAccumulator stats_;
   fdds::DataWriter* state_writer_ = nullptr;
-  fdds::DataWriter* joint_writer_ = nullptr;
+  std::vector<fdds::DataWriter*> joint_writers_;  // [i]: joint i + 1's partition
   fdds::DataWriter* stats_writer_ = nullptr;
   std::vector<fdds::DataReader*> command_readers_;  // [i]: joint i + 1's partition
   fdds::WaitSet waitset_;

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     // In the attacked joint's partition, where its plant reader listens (an identity without
     // the grant for that partition cannot even create this writer).
     auto* writer = p.writer(p.topic<msg::JointCommandPubSubType>(armloop::dds::kCommandTopic), wq,
-                            armloop::dds::command_partition(joint));
+                            armloop::dds::joint_partition(joint));
 
     msg::RunScenario sc;
     if (!armloop::dds::wait_until([&] { return armloop::dds::take_valid(scenario_r, sc); },

@@ -147,10 +147,11 @@ int joint_of(const msg::JointCheckpoint& s) { return s.joint(); }
 template <class PubSubType, class T>
 int echo(dds::Participant& p, const char* topic, const fdds::DataReaderQos& qos,
          const MonitorOptions& o) {
-  // Commands are in one partition per joint: watch them all.
+  // Joint states and commands are in one partition per joint: watch them all.
+  const std::string t = topic;
   fdds::DataReader* reader =
-      std::string(topic) == dds::kCommandTopic
-          ? p.reader(p.topic<PubSubType>(topic), qos, dds::kEveryCommandPartition)
+      t == dds::kCommandTopic || t == dds::kJointStateTopic
+          ? p.reader(p.topic<PubSubType>(topic), qos, dds::kEveryJointPartition)
           : p.reader(p.topic<PubSubType>(topic), qos);
   const auto end = Clock::now() + std::chrono::duration<double>(o.duration_s);
   long printed = 0;
@@ -236,7 +237,7 @@ int top_command(const MonitorOptions& o) {
                             dds::status_reader_qos());
   auto* state_r = p.reader(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), watch_qos());
   auto* command_r = p.reader(p.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), watch_qos(),
-                             dds::kEveryCommandPartition);
+                             dds::kEveryJointPartition);
   auto* diag_r =
       p.reader(p.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic), watch_qos());
   auto* stats_r =

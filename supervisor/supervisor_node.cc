@@ -71,7 +71,7 @@ class SupervisorRun {
     state_reader_ = p_.reader(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_reader_qos(true));
     command_reader_ = p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
-                                dds::loop_reader_qos(true), dds::kEveryCommandPartition);
+                                dds::loop_reader_qos(true), dds::kEveryJointPartition);
     diag_reader_ = p_.reader(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
                              dds::loop_reader_qos(true));
     checkpoint_reader_ = p_.reader(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
