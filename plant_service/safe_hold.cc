@@ -35,6 +35,7 @@ SafeHold::SafeHold(const SafeHoldParams& params, int joints, bool freerun)
     throw ConfigError("safe hold: the torque limit must be finite and > 0");
   }
   commanded_ = JointVector::Zero(joints);
+  ramp_from_ = JointVector::Zero(joints);
   applied_ = JointVector::Zero(joints);
   held_ = JointVector::Zero(joints);
 }
@@ -94,6 +95,7 @@ std::uint32_t SafeHold::apply(std::uint64_t k, const JointVector& qdot, JointVec
         if (current && (!freerun_ || (since_loss_ & bit))) {
           mode_[u] = JointMode::kHandover;
           handover_at_[u] = k;
+          ramp_from_[j] = applied_[j];  // the ramp starts where the fallback left the torque
         }
         break;
     }
@@ -110,11 +112,12 @@ std::uint32_t SafeHold::apply(std::uint64_t k, const JointVector& qdot, JointVec
         t = fallback_torque(j, k, q_dot);
         break;
       case JointMode::kHandover: {
-        // r-th step since the controller returned (r = 1 .. ramp_steps - 1 here).
+        // r-th step since the controller returned (r = 1 .. ramp_steps here), from the torque
+        // applied just before: the switch adds at most |τ_c − τ_0| / (ramp_steps + 1) per step,
+        // whatever the fallback would have done next (a hold running out, a brake's q̇).
         const double alpha =
             static_cast<double>(k - handover_at_[u] + 1) / static_cast<double>(p_.ramp_steps + 1);
-        const double fb = fallback_torque(j, k, q_dot);
-        t = fb + alpha * (commanded_[j] - fb);
+        t = ramp_from_[j] + alpha * (commanded_[j] - ramp_from_[j]);
         break;
       }
     }

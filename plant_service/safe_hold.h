@@ -8,8 +8,8 @@
 //   live      the controller's torque is applied;
 //   lost      the fallback is applied: `brake` τ = −K_d q̇, `hold` the last applied torque for at
 //             most hold_max_steps and then brake, or `zero`; always finite and within the limit;
-//   handover  the controller is back: τ = τ_fb + α (τ_c − τ_fb), α = r / ramp_steps for the r-th
-//             step since it returned, then live.
+//   handover  the controller is back: τ = τ_0 + α (τ_c − τ_0), α = r / (ramp_steps + 1) for the
+//             r-th step since it returned, τ_0 the torque applied just before; then live.
 // Detection: free-run: lost once the newest accepted command answers a step `loss_after_steps`
 // or more periods old (3 at 500 Hz: 6 ms); lockstep: the plant declares the loss (lose()) when its
 // wait for the step's command exceeds the lockstep timeout.
@@ -78,6 +78,7 @@ class SafeHold {
   JointVector commanded_;         // the newest accepted command's torque
   JointVector applied_;           // the torque applied at the previous step
   JointVector held_;              // `hold`: the torque applied when the joint was lost
+  JointVector ramp_from_;         // the torque applied just before the hand-over began
   std::uint32_t fresh_ = 0;       // lockstep: joints with a command for the current step
   std::uint32_t since_loss_ = 0;  // free-run: joints with a command newer than their loss
 };

@@ -123,6 +123,21 @@ TEST(SafeHoldTest, TheHandoverRampsLinearlyFromFallbackToController) {
   EXPECT_EQ(h.hold_mask(), 0u);
 }
 
+TEST(SafeHoldTest, TheRampStartsFromTheTorqueAppliedBeforeIt) {
+  // hold_max_steps = 10: the hold runs out at the very step the controller returns; the ramp
+  // still starts from the held torque, not from the brake it would have switched to.
+  SafeHold h(params(Fallback::kHold), 2, false);
+  JointVector tau;
+  h.command(0, 0, 100.0);
+  h.apply(0, rates(1.0, 0), tau);
+  h.lose(0, 1);
+  for (std::uint64_t k = 1; k < 11; ++k) h.apply(k, rates(1.0, 0), tau);
+  EXPECT_DOUBLE_EQ(tau[0], 100.0);
+  h.command(0, 11, 0.0);
+  h.apply(11, rates(1.0, 0), tau);
+  EXPECT_NEAR(tau[0], 100.0 - 100.0 / 5.0, 1e-12);  // one fifth of the way to 0
+}
+
 TEST(SafeHoldTest, FreerunResumesOnlyOnACommandNewerThanTheLoss) {
   SafeHold h(params(Fallback::kZero), 2, true);
   JointVector tau;
