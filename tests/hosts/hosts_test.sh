@@ -8,6 +8,8 @@
 #                  (the udp profile) or through a discovery server on the supervisor host: the
 #                  record is bit-identical to in-process, and the run's bytes crossed the bridge
 #   freerun DOMAIN       a 5 s free run across the hosts completes; prints its latency and jitter
+#   link_down_freerun DOMAIN  the same for 1 s in a free run: joint 1 lost (3 periods), held,
+#                        handed back when its commands come again; the run completes
 #   link_down DOMAIN [S] controller 1's link down for S s (1) and up again during a lockstep run: the
 #                        plant waits (hard timeout 5 s) and resumes; 0 samples lost, the record
 #                        identical to in-process; prints the time to recover after link up
@@ -202,6 +204,41 @@ case $case_name in
     [[ $(summary "$j" "abs(d['timing']['period_us']['mean'] - 2000) < 100") == True ]] \
       || fail "mean period $(summary "$j" "d['timing']['period_us']['mean']") us"
     log "free run across hosts: $(summary "$j" "'latency p50 %.0f us p99 %.0f us max %.0f us; period mean %.1f us, jitter (stddev) %.1f us, max %.0f us; missed deadlines %d; joints lost (safe hold, unscripted) %d' % (d['timing']['latency_us']['p50'], d['timing']['latency_us']['p99'], d['timing']['latency_us']['max'], d['timing']['period_us']['mean'], d['timing']['period_us']['stddev'], d['timing']['period_us']['max'], d['timing']['missed_deadlines'], len([f for f in d.get('faults', []) if not f.get('scripted')]))")"
+    ;;
+  link_down_freerun)
+    # Free-run: controller 1's link down for 1 s at about 2 s: the plant loses joint 1 within 3
+    # periods, holds it (the scenario's fallback), and hands it back once commands come again.
+    scenario="$src/tests/hosts/data/link-10s.textproto"
+    hosts_up "$domain" 2
+    bench_start freerun "$scenario" "$tmp/run"
+    wait_for_log "$tmp/supervisor.log" "step 1000/5000" 60 || fail "the run did not reach step 1000"
+    step_down=$(( $(date +%s%N) ))
+    host_link c1 down
+    sleep 1
+    host_link c1 up
+    step_up=$(( $(date +%s%N) ))
+    bench_wait || fail "the free run did not survive 1 s without controller 1's link"
+    j="$tmp/run/summary.json"
+    [[ $(summary "$j" "d['complete']") == True ]] || fail "incomplete: $(summary "$j" "d['samples_lost']") lost"
+    out=$("$py_" - "$j" "$(( (step_up - step_down) / 1000000 ))" << 'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+down_ms = int(sys.argv[2])
+# The outage: the loss of joint 1 that lasted longest (others are the loaded VM's late answers).
+losses = [f for f in d["faults"] if f["joint"] == 1 and f["handover_step"] is not None]
+if not losses:
+    sys.exit("joint 1 never lost and back: %s" % d["faults"])
+f = max(losses, key=lambda f: f["handover_step"] - f["lost_step"])
+held_ms = 2 * (f["handover_step"] - f["lost_step"])
+if held_ms < 0.5 * down_ms:
+    sys.exit("joint 1 held %d ms for a %d ms outage" % (held_ms, down_ms))
+print("lost at step %d (%d periods after its newest command), held %d ms for a %d ms outage, "
+      "back at step %d, live at %s, torque step at hand-over %.2f N·m"
+      % (f["lost_step"], f["detect_periods"], held_ms, down_ms, f["handover_step"],
+         f["live_step"], f["handover_jump_nm"]))
+PY
+) || fail "$out"
+    log "free run, controller 1's link down 1 s: $out"
     ;;
   link_down)
     down_s=${1:-1}
