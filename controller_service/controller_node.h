@@ -16,7 +16,8 @@ struct ControllerNodeOptions {
   std::chrono::milliseconds scenario_timeout{30000};
   std::chrono::milliseconds ready_timeout{30000};
   std::chrono::milliseconds idle_timeout{10000};  // no state for this long: the plant is gone
-  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();  // process start
+  std::chrono::steady_clock::time_point started =
+      std::chrono::steady_clock::now();  // process start
 };
 
 // Runs one run. Returns the exit code (0 done, 1 failed, 2 bad scenario or joint).

@@ -60,9 +60,10 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   }
 
   if (!cfg.faults.script.empty()) {
-    spdlog::warn("{}: faults.script ({} faults) applies to distributed runs only (there are no "
-                 "processes to kill in-process): ignored",
-                 scenario_path, cfg.faults.script.size());
+    spdlog::warn(
+        "{}: faults.script ({} faults) applies to distributed runs only (there are no "
+        "processes to kill in-process): ignored",
+        scenario_path, cfg.faults.script.size());
   }
   supervisor::RunRecord record;
   supervisor::InProcessOptions options;
