@@ -56,7 +56,10 @@ bool StatusWatch::next(msg::ParticipantStatus& sample, Gone& gone) {
   fdds::LivelinessChangedStatus live;
   if (reader_->get_liveliness_changed_status(live) ==
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
-      (live.not_alive_count_change > 0 || live.alive_count_change < 0)) {
+      live.alive_count_change + live.not_alive_count_change < 0) {
+    // A writer left the count (unmatched: its participant is gone). A writer that merely lost
+    // liveliness moves from alive to not alive, total unchanged: a 1 s link outage or a loaded
+    // host does that, and it comes back (hosts_link_down_freerun, hosts_secure_intruder).
     for (const Writer& w : writers_) {
       if (w.handle == live.last_publication_handle) pending_.push_back(w.who);
     }

@@ -67,6 +67,7 @@ std::string state_name(msg::ParticipantState state);
 // reports the status writer's 1 s liveliness lease as lost: a killed plant went unnoticed for
 // 10 s. What it does report is the writer leaving the reader's liveliness count when the dead
 // participant's discovery lease (3 s in the shipped profiles) expires; this watches that count.
+// (A lapse of the 1 s lease alone, which a link outage or a loaded host causes, is not a loss.)
 class StatusWatch {
  public:
   // A process that is gone: its participant name and its ParticipantStatus.instance (two
