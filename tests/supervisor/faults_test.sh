@@ -209,8 +209,11 @@ w = [f for f in faults if f["joint"] == 2 and 500 <= f["lost_step"] <= 505]
 if not w:
     sys.exit("no loss of joint 2 at the window's start (step 500): %s" % faults)
 f = w[0]
-if f["handover_step"] is None or not (600 <= f["handover_step"] <= 610):
-    sys.exit("joint 2 not back at the window's end (step 600): %s" % f)
+# Never back before the window ends (no dropped step's command exists); back with the first
+# current command after it, which is at once when the controller keeps up (release: step 600) and
+# later when it lags (under ASan: step 626 once): within 0.1 s.
+if f["handover_step"] is None or not (600 <= f["handover_step"] < 650):
+    sys.exit("joint 2 not back within 0.1 s of the window's end (step 600): %s" % f)
 print("faults[drop_window]: joint 2 lost at step %d, back at %d, live at %s"
       % (f["lost_step"], f["handover_step"], f["live_step"]))
 PY
