@@ -108,6 +108,16 @@ Participant::Participant(int domain_id, const std::string& profile, const std::s
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("DDS: cannot create the publisher or subscriber of '" + name + "'");
   }
+  // The profile's data-sharing choice (its data_writer / data_reader profiles named "armloop"),
+  // over the topics' own QoS: a profile without shared memory has none of it either.
+  fdds::DataWriterQos wq;
+  if (publisher_->get_datawriter_qos_from_profile("armloop", wq) == ReturnCode_t::RETCODE_OK) {
+    writer_data_sharing_ = wq.data_sharing();
+  }
+  fdds::DataReaderQos rq;
+  if (subscriber_->get_datareader_qos_from_profile("armloop", rq) == ReturnCode_t::RETCODE_OK) {
+    reader_data_sharing_ = rq.data_sharing();
+  }
 }
 
 Participant::~Participant() {
@@ -136,15 +146,17 @@ fdds::Topic* Participant::topic_of(const std::string& name, fdds::TopicDataType*
   return t;
 }
 
-fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
-                                      fdds::DataWriterListener* listener) {
-  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
-  if (w == nullptr) throw std::runtime_error("DDS: cannot create a writer on " + topic->get_name());
-  writers_.emplace_back(publisher_, w);
-  return w;
+namespace {
+
+// " in partition P (not permitted?)" for a refused entity in a partition, "" outside one.
+std::string where(const std::string& partition) {
+  return partition.empty() ? "" : " in partition " + partition + " (not permitted?)";
 }
 
+}  // namespace
+
 fdds::Publisher* Participant::publisher_in(const std::string& partition) {
+  if (partition.empty()) return publisher_;
   auto& pub = partition_publishers_[partition];
   if (pub == nullptr) {
     fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
@@ -156,6 +168,7 @@ fdds::Publisher* Participant::publisher_in(const std::string& partition) {
 }
 
 fdds::Subscriber* Participant::subscriber_in(const std::string& partition) {
+  if (partition.empty()) return subscriber_;
   auto& sub = partition_subscribers_[partition];
   if (sub == nullptr) {
     fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
@@ -167,34 +180,32 @@ fdds::Subscriber* Participant::subscriber_in(const std::string& partition) {
 }
 
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                      fdds::DataWriterListener* listener,
                                       const std::string& partition) {
   fdds::Publisher* pub = publisher_in(partition);
-  fdds::DataWriter* w = pub->create_datawriter(topic, qos);
+  fdds::DataWriterQos q = qos;
+  if (writer_data_sharing_) q.data_sharing() = *writer_data_sharing_;
+  fdds::DataWriter* w = pub->create_datawriter(topic, q, listener);
   if (w == nullptr) {
     throw std::runtime_error("DDS: cannot create a writer on " + topic->get_name() +
-                             " in partition " + partition + " (not permitted?)");
+                             where(partition));
   }
   writers_.emplace_back(pub, w);
   return w;
 }
 
 fdds::DataReader* Participant::reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
+                                      fdds::DataReaderListener* listener,
                                       const std::string& partition) {
   fdds::Subscriber* sub = subscriber_in(partition);
-  fdds::DataReader* r = sub->create_datareader(topic, qos);
+  fdds::DataReaderQos q = qos;
+  if (reader_data_sharing_) q.data_sharing() = *reader_data_sharing_;
+  fdds::DataReader* r = sub->create_datareader(topic, q, listener);
   if (r == nullptr) {
     throw std::runtime_error("DDS: cannot create a reader on " + topic->get_name() +
-                             " in partition " + partition + " (not permitted?)");
+                             where(partition));
   }
   readers_.emplace_back(sub, r);
-  return r;
-}
-
-fdds::DataReader* Participant::reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
-                                      fdds::DataReaderListener* listener) {
-  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
-  if (r == nullptr) throw std::runtime_error("DDS: cannot create a reader on " + topic->get_name());
-  readers_.emplace_back(subscriber_, r);
   return r;
 }
 

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,23 +49,32 @@ class Participant {
   fdds::Topic* topic(const std::string& name) {
     return topic_of(name, new PubSubType());
   }
+  // A writer or reader in the participant's default publisher or subscriber, or, given a
+  // partition, in a publisher or subscriber of that DDS partition (made once per name; "joint-*"
+  // matches every partition of that form). Access control can grant a topic per partition: how a
+  // controller's identity is limited to its own joint's commands. Throws std::runtime_error,
+  // naming the topic and partition, if DDS refuses.
   fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
-                           fdds::DataWriterListener* listener = nullptr);
+                           fdds::DataWriterListener* listener = nullptr,
+                           const std::string& partition = "");
   fdds::DataReader* reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
-                           fdds::DataReaderListener* listener = nullptr);
-  // The same in a DDS partition (a publisher or subscriber of its own, made once per name;
-  // "joint-*" matches every partition of that form). Access control can grant a topic per
-  // partition: how a controller's identity is limited to its own joint's commands.
+                           fdds::DataReaderListener* listener = nullptr,
+                           const std::string& partition = "");
   fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
-                           const std::string& partition);
+                           const std::string& partition) {
+    return writer(topic, qos, nullptr, partition);
+  }
   fdds::DataReader* reader(fdds::TopicDescription* topic, const fdds::DataReaderQos& qos,
-                           const std::string& partition);
+                           const std::string& partition) {
+    return reader(topic, qos, nullptr, partition);
+  }
 
   fdds::DomainParticipant* get() const { return participant_; }
   int domain_id() const { return domain_id_; }
 
  private:
   fdds::Topic* topic_of(const std::string& name, fdds::TopicDataType* type);
+  // The default publisher or subscriber for "", else the partition's.
   fdds::Publisher* publisher_in(const std::string& partition);
   fdds::Subscriber* subscriber_in(const std::string& partition);
 
@@ -75,6 +85,8 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
   std::map<std::string, fdds::Publisher*> partition_publishers_;
   std::map<std::string, fdds::Subscriber*> partition_subscribers_;
+  // From the profile's "armloop" data_writer / data_reader profiles, if it has them.
+  std::optional<fdds::DataSharingQosPolicy> writer_data_sharing_, reader_data_sharing_;
   std::vector<std::pair<fdds::Publisher*, fdds::DataWriter*>> writers_;
   std::vector<std::pair<fdds::Subscriber*, fdds::DataReader*>> readers_;
 };

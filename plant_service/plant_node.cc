@@ -37,6 +37,9 @@ using dds::publication_matches;
 using dds::subscription_matches;
 using dds::to_duration;
 
+// Steps between looks at the others' status (watch_peers) when all is well.
+constexpr std::uint64_t kPeerWatchSteps = 64;
+
 std::int64_t wall_now_ns() {
   eprosima::fastrtps::rtps::Time_t t;
   eprosima::fastrtps::rtps::Time_t::now(t);
@@ -272,7 +275,11 @@ class PlantRun {
       const auto start = Clock::now();
       drain_events();
       apply_events(k_);
-      if (const std::string why = watch_peers(); !why.empty()) return fail(why);
+      // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
+      // every 64 steps, and at every step while a joint is lost (its controller's return).
+      if ((k_ % kPeerWatchSteps) == 0 || hold_.lost_mask() != 0) {
+        if (const std::string why = watch_peers(); !why.empty()) return fail(why);
+      }
       publish_step(k_);
       // Wait for every joint that is live, or lost with its controller back (rejoining).
       const std::uint32_t expected = (all & ~hold_.lost_mask()) | rejoining_;
@@ -432,7 +439,7 @@ class PlantRun {
       if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
       drain_events();
       apply_events(k_);
-      if ((k_ & 63u) == 0) {  // the others' status, every 64 periods (128 ms at 500 Hz)
+      if ((k_ % kPeerWatchSteps) == 0) {  // the others' status (128 ms at 500 Hz)
         if (const std::string why = watch_peers(); !why.empty()) return fail(why);
       }
       publish_step(k_);

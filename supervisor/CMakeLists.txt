@@ -43,3 +43,11 @@ armloop_executable(armloop-fault-injector
 armloop_executable(armloop-supervisor
   SOURCES supervisor_main.cc
   DEPS supervisor_dds armloop::cli spdlog::spdlog)
+
+# Benchmark of the in-process step path (scripts/bench). Not installed.
+find_package(benchmark REQUIRED)
+add_executable(armloop-bench-inprocess inprocess_benchmark.cc)
+target_link_libraries(armloop-bench-inprocess PRIVATE supervisor_io supervisor_core
+                      benchmark::benchmark)
+target_compile_definitions(armloop-bench-inprocess PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+armloop_warnings(armloop-bench-inprocess)

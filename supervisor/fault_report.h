@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "supervisor/run_config.h"
@@ -18,13 +19,19 @@ inline constexpr const char* kJointLostEvent = "joint_lost";  // value: the newe
 inline constexpr const char* kHandoverEvent = "handover";     // the controller is back: ramp
 inline constexpr const char* kJointLiveEvent = "joint_live";  // the controller's torque, whole
 
+inline bool is_fault_event(const std::string& kind) {
+  return kind == kJointLostEvent || kind == kHandoverEvent || kind == kJointLiveEvent;
+}
+
 struct FaultEntry {
   int joint = 0;                        // 1-based
   std::uint64_t lost_step = 0;          // first step with the fallback torque
   std::uint64_t last_command_step = 0;  // the step the newest applied command answered
   std::optional<std::uint64_t> handover_step, live_step;
-  double handover_jump = 0.0;  // |u(h) − u(h−1)| at the hand-over's first step h [N·m]
-  bool scripted = false;       // a scripted fault of this joint came at or before the loss
+  // |u(h) − u(h−1)| at the hand-over's first step h [N·m]; none when either step is not in the
+  // record (or not back).
+  std::optional<double> handover_jump;
+  bool scripted = false;  // a scripted fault of this joint came at or before the loss
   std::uint64_t detect_periods() const { return lost_step - last_command_step; }
 };
 

@@ -4,6 +4,7 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <chrono>
@@ -37,6 +38,9 @@ struct Child {
   int exit_code = 0;
   bool killed_by_script = false;  // a scripted kill_controller: its exit code is expected
   std::vector<std::string> args;  // to start it again
+  Clock::time_point started;
+  double wall_s = 0.0;       // start to exit
+  double peak_rss_mb = 0.0;  // the kernel's peak resident set size at exit (ru_maxrss)
 };
 
 // A sibling binary: next to this one (installed), or in its build-tree folder.
@@ -62,6 +66,7 @@ Child spawn(const std::string& name, const std::vector<std::string>& args) {
   }
   c.running = true;
   c.args = args;
+  c.started = Clock::now();
   return c;
 }
 
@@ -186,9 +191,12 @@ int reap(std::vector<Child>& children) {
   for (Child& c : children) {
     if (!c.running) continue;
     int status = 0;
-    const pid_t r = waitpid(c.pid, &status, WNOHANG);
+    rusage usage{};
+    const pid_t r = wait4(c.pid, &status, WNOHANG, &usage);
     if (r == c.pid) {
       c.running = false;
+      c.wall_s = std::chrono::duration<double>(Clock::now() - c.started).count();
+      c.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
       c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       if (c.exit_code != 0) spdlog::warn("{} (pid {}) exited with {}", c.name, c.pid, c.exit_code);
     } else {
@@ -206,6 +214,25 @@ bool wait_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return true;
+}
+
+// processes.csv in the run directory (if the supervisor made one): every process the launcher
+// started, with its exit code, wall time and peak resident memory (docs/interfaces.md).
+void write_processes(const std::string& dir, const std::vector<Child>& children) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::FILE* out = std::fopen((dir + "/processes.csv").c_str(), "w");
+  if (out == nullptr) {
+    spdlog::warn("cannot write {}/processes.csv", dir);
+    return;
+  }
+  std::fprintf(out, "name,pid,exit_code,wall_s,peak_rss_mb\n");
+  for (const Child& c : children) {
+    if (c.pid < 0) continue;
+    std::fprintf(out, "%s,%d,%d,%.3f,%.1f\n", c.name.c_str(), static_cast<int>(c.pid),
+                 c.running ? -1 : c.exit_code, c.wall_s, c.peak_rss_mb);
+  }
+  std::fclose(out);
 }
 
 void signal_all(std::vector<Child>& children, int sig) {
@@ -300,7 +327,9 @@ int launch_distributed(const LaunchOptions& o) {
     signal_all(children, SIGKILL);
     wait_all(children, std::chrono::seconds(5));
   }
-  script.write(o.out_dir.empty() ? "runs/" + cfg.name : o.out_dir);
+  const std::string run_dir = o.out_dir.empty() ? "runs/" + cfg.name : o.out_dir;
+  script.write(run_dir);
+  write_processes(run_dir, children);
   if (interrupted) return 130;
   if (children[supervisor].exit_code != 0) return children[supervisor].exit_code;
   for (std::size_t i = first_service; i < children.size(); ++i) {

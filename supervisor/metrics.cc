@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "supervisor/fault_report.h"
+
 namespace armloop::supervisor {
 namespace {
 
@@ -74,16 +76,29 @@ RunMetrics compute_metrics(const RunConfig& cfg, const RunRecord& record) {
     m.joints.push_back(j);
   }
 
-  // Settle time: from the event until every joint's |error| stays within the band up to the next
-  // event (or the end). None if the errors are still outside the band at that point.
-  for (std::size_t e = 0; e < record.events.size(); ++e) {
-    const EventRow& ev = record.events[e];
+  // Settle time of each scenario event (the fault events, joint_lost/handover/joint_live, are
+  // reported in summary.json faults[] and neither get one nor cut another's window): from the
+  // event until every joint's |error| stays within the band up to the next scenario event (or
+  // the end). None if the errors are still outside the band at that point. Rows are found by
+  // step: a distributed run that ended early may lack steps.
+  std::vector<const EventRow*> scenario_events;
+  for (const EventRow& ev : record.events) {
+    if (!is_fault_event(ev.kind)) scenario_events.push_back(&ev);
+  }
+  const auto row_at = [&](std::uint64_t step) {  // the first row at or after `step`
+    return static_cast<std::size_t>(
+        std::lower_bound(record.steps.begin(), record.steps.end(), step,
+                         [](const StepRow& r, std::uint64_t s) { return r.step < s; }) -
+        record.steps.begin());
+  };
+  for (std::size_t e = 0; e < scenario_events.size(); ++e) {
+    const EventRow& ev = *scenario_events[e];
     EventMetrics em{ev.t, ev.step, ev.kind, ev.value, std::nullopt};
-    const std::size_t begin = static_cast<std::size_t>(ev.step);
+    const std::size_t begin = row_at(ev.step);
     const std::size_t end =
-        e + 1 < record.events.size() ? static_cast<std::size_t>(record.events[e + 1].step) : steps;
+        e + 1 < scenario_events.size() ? row_at(scenario_events[e + 1]->step) : steps;
     std::optional<std::size_t> last_outside;
-    for (std::size_t k = begin; k < end && k < steps; ++k) {
+    for (std::size_t k = begin; k < end; ++k) {
       for (int i = 0; i < n; ++i) {
         const JointRow& r = record.at(k, i);
         if (std::abs(r.q - r.q_d) > cfg.settle_band_rad) last_outside = k;
@@ -91,8 +106,8 @@ RunMetrics compute_metrics(const RunConfig& cfg, const RunRecord& record) {
     }
     if (!last_outside) {
       em.settle_time_s = 0.0;
-    } else if (*last_outside + 1 < std::min(end, steps)) {
-      em.settle_time_s = static_cast<double>(*last_outside + 1 - begin) * dt;
+    } else if (*last_outside + 1 < end) {
+      em.settle_time_s = static_cast<double>(record.steps[*last_outside + 1].step - ev.step) * dt;
     }
     m.events.push_back(em);
   }

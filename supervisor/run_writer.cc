@@ -273,7 +273,7 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
     };
     ff["handover_step"] = step_or_null(e.handover_step);
     ff["live_step"] = step_or_null(e.live_step);
-    ff["handover_jump_nm"] = number(e.handover_jump);
+    ff["handover_jump_nm"] = number_or_null(e.handover_jump);
     ff["scripted"] = boolean(e.scripted);
     *faults.add_values() = v;
   }

@@ -559,9 +559,10 @@ class SupervisorRun {
     for (const FaultEntry& e : fault_entries(cfg_, rec)) {
       spdlog::warn(
           "supervisor: joint {} lost at step {} ({} periods after its newest command), "
-          "back at step {}, hand-over torque step {:.3g} N·m{}",
+          "back at step {}, hand-over torque step {}{}",
           e.joint, e.lost_step, e.detect_periods(),
-          e.live_step ? std::to_string(*e.live_step) : std::string("never"), e.handover_jump,
+          e.live_step ? std::to_string(*e.live_step) : std::string("never"),
+          e.handover_jump ? fmt::format("{:.3g} N·m", *e.handover_jump) : std::string("unknown"),
           e.scripted ? "" : " (not scripted)");
       if (!e.scripted && unscripted.empty()) {
         unscripted = "joint " + std::to_string(e.joint) + " lost at step " +

@@ -45,6 +45,10 @@ armloop_test(scenario_loader_test SOURCES supervisor/scenario_loader_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 armloop_test(inprocess_runner_test SOURCES supervisor/inprocess_runner_test.cc
              DEPS armloop::supervisor_io LABELS unit)
+armloop_test(metrics_test SOURCES supervisor/metrics_test.cc DEPS armloop::supervisor_core
+             LABELS unit)
+armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
+             DEPS armloop::supervisor_core LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

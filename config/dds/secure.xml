@@ -63,5 +63,15 @@
         </propertiesPolicy>
       </rtps>
     </participant>
+    <!-- No shared memory means no data-sharing either (Fast DDS uses it between processes of
+         one host whatever the transport): a writer killed while it notified its readers left
+         the notification mutex locked, and the next reader to lock it aborted (boost
+         interprocess_exception, "owner died without unlocking"; docs/faults.md). -->
+    <data_writer profile_name="armloop">
+      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_writer>
+    <data_reader profile_name="armloop">
+      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
+    </data_reader>
   </profiles>
 </dds>

@@ -233,7 +233,7 @@ held_ms = 2 * (f["handover_step"] - f["lost_step"])
 if held_ms < 0.5 * down_ms:
     sys.exit("joint 1 held %d ms for a %d ms outage" % (held_ms, down_ms))
 print("lost at step %d (%d periods after its newest command), held %d ms for a %d ms outage, "
-      "back at step %d, live at %s, torque step at hand-over %.2f N·m"
+      "back at step %d, live at %s, torque step at hand-over %s N·m"
       % (f["lost_step"], f["detect_periods"], held_ms, down_ms, f["handover_step"],
          f["live_step"], f["handover_jump_nm"]))
 PY

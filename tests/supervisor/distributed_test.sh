@@ -21,25 +21,8 @@ build=$1
 src=$2
 case_name=$3
 shift 3
-armloop="$build/supervisor/armloop"
-supervisor="$build/supervisor/armloop-supervisor"
-plant="$build/plant_service/armloop-plant"
-controller="$build/controller_service/armloop-controller"
-scen="$src/supervisor/scenarios"
-py_=/usr/bin/python3
-tmp=$(mktemp -d)
-started=()
-cleanup() {
-  # Only what this test started, by PID.
-  for pid in "${started[@]}"; do kill -KILL "$pid" 2> /dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-fail() {
-  echo "distributed[$case_name]: FAIL: $*" >&2
-  exit 1
-}
-log() { echo "distributed[$case_name]: $*"; }
+suite=distributed
+source "$src/tests/supervisor/lib.sh"
 
 # same_record A B: record.csv and events.csv byte for byte, and every weight checkpoint.
 same_record() {
@@ -51,10 +34,6 @@ same_record() {
   done
 }
 
-summary() {  # summary FILE EXPR: a value of summary.json
-  /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"
-}
-
 case $case_name in
   identity)
     domain=$1
@@ -64,7 +43,7 @@ case $case_name in
         --out "$tmp/$s-inprocess" --no-figures > /dev/null
       "$armloop" run --mode lockstep --domain "$domain" "$scen/$s.textproto" \
         --out "$tmp/$s-lockstep" --no-figures > "$tmp/$s.out" 2>&1 \
-        || { cat "$tmp/$s.out"; fail "$s: lockstep run failed"; }
+        || fail "$s: lockstep run failed"
       same_record "$tmp/$s-inprocess" "$tmp/$s-lockstep"
       [[ $(summary "$tmp/$s-lockstep/summary.json" "d['complete']") == True ]] || fail "$s: incomplete"
       [[ $(summary "$tmp/$s-lockstep/summary.json" "d['mode']") == lockstep ]] || fail "$s: mode"
@@ -74,7 +53,7 @@ case $case_name in
   freerun)
     domain=$1
     "$armloop" run --mode freerun --domain "$domain" "$src/tests/supervisor/data/freerun-5s.textproto" \
-      --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 || { cat "$tmp/fr.out"; fail "freerun failed"; }
+      --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 || fail "freerun failed"
     j="$tmp/fr/summary.json"
     [[ $(summary "$j" "d['steps_recorded']") == 2500 ]] || fail "steps_recorded"
     [[ $(summary "$j" "d['complete']") == True ]] || fail "incomplete: $(summary "$j" "d['samples_lost']") lost"
@@ -138,8 +117,8 @@ case $case_name in
       > "$tmp/b.out" 2>&1 &
     pb=$!
     started+=("$pb")
-    wait "$pa" || { cat "$tmp/a.out"; fail "run on domain $a failed"; }
-    wait "$pb" || { cat "$tmp/b.out"; fail "run on domain $b failed"; }
+    wait "$pa" || fail "run on domain $a failed"
+    wait "$pb" || fail "run on domain $b failed"
     same_record "$tmp/ref-n" "$tmp/a"
     same_record "$tmp/ref-f" "$tmp/b"
     log "domains $a and $b: both records identical to their in-process references"
@@ -165,7 +144,7 @@ case $case_name in
     kill -INT "$launcher"
     rc=0
     wait "$launcher" || rc=$?
-    [[ $rc -eq 130 ]] || { cat "$tmp/run.out"; fail "launcher exit $rc, expected 130"; }
+    [[ $rc -eq 130 ]] || fail "launcher exit $rc, expected 130"
     for pid in "${children[@]}"; do
       if kill -0 "$pid" 2> /dev/null; then fail "child $pid still running after the launcher exited"; fi
     done
@@ -187,12 +166,12 @@ case $case_name in
     "$armloop" echo joint_command --joint 2 --count 5 --duration-s 20 --domain "$domain" > "$tmp/echo.txt" \
       || fail "echo: fewer than 5 commands of joint 2"
     "$armloop" top --once --domain "$domain" > "$tmp/top.txt" || fail "top --once failed"
-    wait "$launcher" || { cat "$tmp/fr.out"; fail "the run failed while watched"; }
+    wait "$launcher" || fail "the run failed while watched"
     for p in plant controller-1 controller-2 supervisor; do
       grep -q "^$p " "$tmp/top.txt" || fail "top does not show $p: $(cat "$tmp/top.txt")"
     done
     rate=$(awk '$1 == "armloop/plant_state" { print $2 }' "$tmp/top.txt")
-    [[ $("$py_" -c "print($rate > 100)") == True ]] || fail "plant_state rate $rate/s"
+    [[ $("$py" -c "print($rate > 100)") == True ]] || fail "plant_state rate $rate/s"
     grep -q "^ *2 " "$tmp/top.txt" || fail "top has no row for joint 2"
     [[ $(wc -l < "$tmp/echo.txt") -eq 5 ]] || fail "echo printed $(wc -l < "$tmp/echo.txt") lines"
     [[ $(grep -c "^joint 2 " "$tmp/echo.txt") -eq 5 ]] || fail "echo --joint 2 printed another joint"
@@ -210,10 +189,10 @@ case $case_name in
     launcher=$!
     started+=("$launcher")
     "$injector" --domain "$domain" --count 10000 --joint 2 > "$tmp/sent.json" || fail "injector failed"
-    wait "$launcher" || { cat "$tmp/run.out"; fail "the attacked run failed"; }
+    wait "$launcher" || fail "the attacked run failed"
     # 0 applied: the record is the in-process one, byte for byte.
     same_record "$tmp/ref" "$tmp/run"
-    "$py_" - "$tmp/sent.json" "$tmp/run/summary.json" << 'PY' || fail "rejected counts do not match what was sent"
+    "$py" - "$tmp/sent.json" "$tmp/run/summary.json" << 'PY' || fail "rejected counts do not match what was sent"
 import json, sys
 sent = json.load(open(sys.argv[1]))
 got = json.load(open(sys.argv[2]))["rejected"]

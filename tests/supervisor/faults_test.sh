@@ -19,24 +19,8 @@ build=$1
 src=$2
 case_name=$3
 shift 3
-armloop="$build/supervisor/armloop"
-plant="$build/plant_service/armloop-plant"
-scen="$src/supervisor/scenarios"
-py=/usr/bin/python3
-tmp=$(mktemp -d)
-started=()
-cleanup() {
-  for pid in "${started[@]}"; do kill -KILL "$pid" 2> /dev/null || true; done
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-[[ -n ${KEEP:-} ]] && trap "" EXIT
-fail() {
-  echo "faults[$case_name]: FAIL: $*" >&2
-  exit 1
-}
-log() { echo "faults[$case_name]: $*"; }
-summary() { "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+suite=faults
+source "$src/tests/supervisor/lib.sh"
 
 # child_of LAUNCHER NAME: the PID of the launcher's child running NAME (bounded wait).
 child_of() {
@@ -104,7 +88,7 @@ PY
       # others (docs/faults.md); over UDP 0.1 s.
       "$armloop" run --mode freerun --profile udp --domain "$domain" "$tmp/kill-$r.textproto" --out "$tmp/run-$r" \
         --no-figures > "$tmp/run-$r.out" 2>&1 || rc=$?
-      [[ $rc -eq 0 ]] || { tail -20 "$tmp/run-$r.out"; fail "run $r: exit $rc"; }
+      [[ $rc -eq 0 ]] || fail "run $r: exit $rc"
       check_run "$tmp/run-$r"
       resumed=$(grep -c "resumed from the checkpoint of step" "$tmp/run-$r.out" || true)
       [[ $resumed -eq $kills ]] || fail "run $r: $resumed of $kills restarts resumed from a checkpoint"
@@ -139,6 +123,8 @@ for n, kill in enumerate(kills):
     if not takeover:
         sys.exit("joint %d restarted at step %d: no hand-over" % (j, restart))
     jump = takeover[0]["handover_jump_nm"]
+    if jump is None:  # the record is complete: both steps are in it
+        sys.exit("joint %d: hand-over torque step unknown: %s" % (j, takeover[0]))
     if jump > bound:
         sys.exit("joint %d: hand-over torque step %.2f N·m > %.2f" % (j, jump, bound))
     lines.append("%d %.4f" % (f["lost_step"] - seen, jump))
@@ -167,7 +153,7 @@ PY
     # 20 s (10^4 steps, a few seconds of lockstep): time for the restarted controller to rejoin.
     sed -e 's/^duration_s: .*/duration_s: 20/' "$scen/fault-kill-restart.textproto" > "$tmp/kl.textproto"
     "$armloop" run --mode lockstep --profile udp --domain "$domain" "$tmp/kl.textproto" \
-      --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 || { tail -20 "$tmp/run.out"; fail "run failed"; }
+      --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 || fail "run failed"
     grep -q "resumed from the checkpoint of step" "$tmp/run.out" || fail "controller 1 did not resume"
     check_run "$tmp/run"
     "$py" - "$tmp/run" << 'PY' || fail "lockstep loss"
@@ -200,7 +186,7 @@ PY
       -e 's/^  script .*/  script { t_s: 1.0 joint: 2 drop_commands { duration_s: 0.2 } }/' \
       "$scen/fault-kill-restart.textproto" > "$tmp/drop.textproto"
     "$armloop" run --mode freerun --domain "$domain" "$tmp/drop.textproto" --out "$tmp/run" \
-      --no-figures > "$tmp/run.out" 2>&1 || { tail -20 "$tmp/run.out"; fail "run failed"; }
+      --no-figures > "$tmp/run.out" 2>&1 || fail "run failed"
     check_run "$tmp/run"
     "$py" - "$tmp/run" << 'PY' || fail "drop window"
 import json, sys
@@ -247,17 +233,19 @@ PY
     # The launcher gives a child 8 s before it stops it: ending by themselves means sooner.
     [[ $elapsed -le 20 ]] || fail "took $elapsed s to end"
     if [[ $case_name == plant_kill ]]; then
-      grep -q "plant vanished" "$tmp/run.out" || fail "no 'plant vanished' message: $(tail "$tmp/run.out")"
+      # The supervisor's own verdict (the controllers say "the plant vanished" too).
+      grep -q "armloop-supervisor: run incomplete: plant vanished" "$tmp/run.out" \
+        || fail "the supervisor did not report the plant vanished"
       steps=$(summary "$tmp/run/summary.json" "d['steps_recorded']")
       [[ $steps -gt 0 && $steps -lt 2400 ]] || fail "steps_recorded $steps"
       [[ $(summary "$tmp/run/summary.json" "d['complete']") == False ]] || fail "complete after a plant kill"
       log "plant killed: all ended in $elapsed s, $steps steps kept in the record"
     else
       grep -q "the supervisor vanished at step" "$tmp/run.out" \
-        || fail "the plant did not end the run itself: $(tail "$tmp/run.out")"
+        || fail "the plant did not end the run itself"
       # Restart: a new run on the same domain is not confused by what the old one left.
       "$armloop" run --mode lockstep --domain "$domain" "$scen/payload.textproto" --out "$tmp/again" \
-        --no-figures > "$tmp/again.out" 2>&1 || { tail "$tmp/again.out"; fail "the next run failed"; }
+        --no-figures > "$tmp/again.out" 2>&1 || fail "the next run failed"
       check_run "$tmp/again"
       log "supervisor killed: all ended in $elapsed s; the next run on domain $domain completed"
     fi
@@ -273,7 +261,7 @@ PY
     timeout 60 "$plant" --domain "$domain" > "$tmp/second.out" 2>&1 || rc=$?
     [[ $rc -eq 1 ]] || fail "second plant: exit $rc: $(tail -3 "$tmp/second.out")"
     grep -q "cannot join a run mid-way" "$tmp/second.out" || fail "message: $(tail -3 "$tmp/second.out")"
-    wait "$launcher" || { tail "$tmp/run.out"; fail "the run failed after a second plant tried to join"; }
+    wait "$launcher" || fail "the run failed after a second plant tried to join"
     check_run "$tmp/run"
     log "a second plant refused: $(grep -o 'run [0-9]* is under way.*' "$tmp/second.out" | head -1)"
     ;;

@@ -1,0 +1,44 @@
+# Shared by the process suites (distributed_test.sh, faults_test.sh): sourced after the caller
+# set `suite` (the name in messages), `build`, `src` and `case_name`.
+#
+# Every process a case starts goes into `started`; on exit they are killed by PID (only those)
+# and the scratch directory is removed. KEEP=1 in the environment keeps the directory (its path
+# is printed) for a look at the run directories and logs after a failure.
+#
+# On failure, fail() prints the last lines of every *.out log in the scratch directory: the
+# output of each process run the case made, which is what CI shows of a failed test.
+armloop="$build/supervisor/armloop"
+supervisor="$build/supervisor/armloop-supervisor"
+plant="$build/plant_service/armloop-plant"
+controller="$build/controller_service/armloop-controller"
+scen="$src/supervisor/scenarios"
+py=/usr/bin/python3
+tmp=$(mktemp -d)
+started=()
+cleanup() {
+  for pid in "${started[@]}"; do kill -KILL "$pid" 2> /dev/null || true; done
+  if [[ -n ${KEEP:-} ]]; then
+    echo "$suite[$case_name]: KEEP: scratch directory kept: $tmp" >&2
+  else
+    rm -rf "$tmp"
+  fi
+}
+trap cleanup EXIT
+fail() {
+  echo "$suite[$case_name]: FAIL: $*" >&2
+  local f
+  for f in "$tmp"/*.out; do
+    [[ -s $f ]] || continue
+    echo "--- last lines of $(basename "$f"):" >&2
+    tail -n 15 "$f" >&2
+  done
+  exit 1
+}
+log() { echo "$suite[$case_name]: $*"; }
+
+# summary FILE EXPR: a value of summary.json (d is the parsed file); fails, naming the file, if
+# it is missing.
+summary() {
+  [[ -f $1 ]] || fail "no $1"
+  "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"
+}
