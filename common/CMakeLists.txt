@@ -8,7 +8,7 @@ target_include_directories(common INTERFACE
 target_link_libraries(common INTERFACE Eigen3::Eigen)
 target_compile_features(common INTERFACE cxx_std_17)
 install(TARGETS common EXPORT armloopTargets)
-install(FILES joint_vector.h errors.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
+install(FILES joint_vector.h errors.h percentile.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
 
 armloop_library(cli SOURCES cli.cc stop_signal.cc HEADERS cli.h stop_signal.h
                 PUBLIC_DEPS CLI11::CLI11 common PRIVATE_DEPS spdlog::spdlog)

@@ -3,7 +3,13 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
+#include <cstring>
 #include <iostream>
+#include <stdexcept>
 
 #include "common/errors.h"
 #include "common/stop_signal.h"
@@ -57,6 +63,29 @@ void add_dds_flags(CLI::App& app, int& domain, std::string& profile) {
       ->capture_default_str();
 }
 
+void add_realtime_flags(CLI::App& app, RealtimeOptions& rt) {
+  app.add_flag("--realtime", rt.enabled,
+               "SCHED_FIFO and mlockall for this process (needs root, or CAP_SYS_NICE and "
+               "memlock limits; fails if refused)");
+  app.add_option("--rt-priority", rt.priority, "SCHED_FIFO priority with --realtime")
+      ->check(CLI::Range(1, 99))
+      ->capture_default_str();
+}
+
+void apply_realtime(const RealtimeOptions& rt) {
+  if (!rt.enabled) return;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    throw std::runtime_error(std::string("--realtime: mlockall: ") + std::strerror(errno));
+  }
+  sched_param sp{};
+  sp.sched_priority = rt.priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+    throw std::runtime_error("--realtime: SCHED_FIFO priority " + std::to_string(rt.priority) +
+                             ": " + std::strerror(errno));
+  }
+  spdlog::info("real-time: SCHED_FIFO priority {}, memory locked", rt.priority);
+}
+
 int run_service(const std::string& name, const std::function<int()>& body) {
   install_stop_handlers();
   try {
@@ -69,5 +98,11 @@ int run_service(const std::string& name, const std::function<int()>& body) {
     return kExitFailure;
   }
 }
+
+namespace {
+const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
+}  // namespace
+
+std::chrono::steady_clock::time_point process_start() { return g_process_start; }
 
 }  // namespace armloop::cli

@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -30,5 +31,21 @@ void add_dds_flags(CLI::App& app, int& domain, std::string& profile);
 // A service's body after parsing: installs the SIGINT/SIGTERM stop handlers and runs `body`,
 // turning a ConfigError into exit 2 and any other exception into exit 1, logged with `name`.
 int run_service(const std::string& name, const std::function<int()>& body);
+
+// Real-time scheduling, as real-time control frameworks offer it: SCHED_FIFO at `priority` for
+// the whole process (set before any DDS participant exists, so that Fast DDS's threads inherit
+// it) and mlockall (no page fault on the step path).
+struct RealtimeOptions {
+  bool enabled = false;
+  int priority = 80;  // SCHED_FIFO 1..99
+};
+void add_realtime_flags(CLI::App& app, RealtimeOptions& rt);
+// Applies `rt` if enabled. Throws std::runtime_error naming the call and the reason (EPERM: run
+// as root, or grant CAP_SYS_NICE and an RLIMIT_RTPRIO / memlock limit).
+void apply_realtime(const RealtimeOptions& rt);
+
+// When this process started (taken during static initialization, before main): start-up times
+// (ready, first step) count from here.
+std::chrono::steady_clock::time_point process_start();
 
 }  // namespace armloop::cli

@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "common/cli.h"
 #include "common/dds_topics.h"
 
 namespace armloop::dds {
@@ -23,7 +24,7 @@ StatusPublisher::StatusPublisher(Participant& participant, const std::string& na
                                  status_writer_qos())),
       name_(name),
       host_(hostname()),
-      started_(std::chrono::steady_clock::now()) {
+      started_(cli::process_start()) {
   std::random_device rd;
   instance_ = ((static_cast<std::uint64_t>(rd()) << 32) ^ rd()) & ((1ULL << 52) - 1);
   publish(msg::PARTICIPANT_STARTING, 0);

@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::Range(1, 16));
   cli::add_dds_flags(app, o.domain, o.profile);
+  cli::RealtimeOptions rt;
+  cli::add_realtime_flags(app, rt);
   app.add_option("--scenario-timeout-s", scenario_s, "How long to wait for the scenario")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -36,5 +38,8 @@ int main(int argc, char** argv) {
   o.scenario_timeout = std::chrono::seconds(scenario_s);
   o.ready_timeout = std::chrono::seconds(ready_s);
   o.idle_timeout = std::chrono::seconds(idle_s);
-  return cli::run_service("armloop-controller", [&] { return controller::run_controller_node(o); });
+  return cli::run_service("armloop-controller", [&] {
+    cli::apply_realtime(rt);
+    return controller::run_controller_node(o);
+  });
 }

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   plant::PlantNodeOptions o;
   int scenario_s = 30, ready_s = 30, soft_ms = 100, hard_ms = 5000;
   cli::add_dds_flags(app, o.domain, o.profile);
+  cli::RealtimeOptions rt;
+  cli::add_realtime_flags(app, rt);
   app.add_option("--scenario-timeout-s", scenario_s, "How long to wait for the scenario")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -36,5 +38,8 @@ int main(int argc, char** argv) {
   o.ready_timeout = std::chrono::seconds(ready_s);
   o.soft_timeout = std::chrono::milliseconds(soft_ms);
   o.hard_timeout = std::chrono::milliseconds(hard_ms);
-  return cli::run_service("armloop-plant", [&] { return plant::run_plant_node(o); });
+  return cli::run_service("armloop-plant", [&] {
+    cli::apply_realtime(rt);
+    return plant::run_plant_node(o);
+  });
 }

@@ -66,7 +66,7 @@ class PlantRun {
             cfg_.faults.lockstep_timeout_s
                 ? std::chrono::milliseconds(std::llround(*cfg_.faults.lockstep_timeout_s * 1000.0))
                 : options.hard_timeout),
-        stats_(cfg_.steps, n_) {
+        stats_(cfg_.steps, n_, freerun_ ? cfg_.dt() * 1e6 : 0.0) {
     state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_writer_qos());
     fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
@@ -455,10 +455,10 @@ class PlantRun {
       const std::int64_t late_ns =
           (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
       if (late_ns > p.count() / 2) stats_.add_missed_deadline();
+      stats_.add_step(Clock::now());  // the period between wake-ups, as the OS floor's
       std::uint32_t have = 0;
       take_commands(k_, have);
       advance(k_);
-      stats_.add_step(Clock::now());
       if (stats_.window_due()) publish_statistics(false);
     }
     return 0;

@@ -247,6 +247,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   run->add_option("--out", out, "Run directory (default runs/<scenario name>)");
   run->add_flag("--no-figures", no_figures, "Do not draw the figures");
+  // lockstep / freerun: the plant and the controllers run SCHED_FIFO with memory locked.
+  cli::RealtimeOptions realtime;
+  cli::add_realtime_flags(*run, realtime);
   std::optional<std::uint64_t> seed;
   run->add_option("--seed", seed,
                   "Replace the scenario's seed (initial weights, measurement noise)");
@@ -321,6 +324,7 @@ int main(int argc, char** argv) {
     o.profile = profile;
     o.log_level = log_level;
     o.figures = !no_figures;
+    o.realtime = realtime;
     return supervisor::launch_distributed(o);
   }
   if (*run) return run_command(scenario, mode, out, !no_figures, seed, !no_probe);

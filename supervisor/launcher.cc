@@ -93,8 +93,8 @@ class FaultScript {
   bool active() const { return !pending_.empty() || !restarts_.empty(); }
 
   // Applies what is due; returns the child index whose process must start again, if any.
-  void poll(std::vector<Child>& children, const std::string& controller_bin,
-            const std::string& injector_bin, const std::vector<std::string>& common) {
+  void poll(std::vector<Child>& children, const std::string& injector_bin,
+            const std::vector<std::string>& common) {
     if (!active()) return;
     msg::PlantState st;
     while (dds::take_valid(state_reader_, st)) step_ = std::max<std::uint64_t>(step_, st.step());
@@ -115,7 +115,8 @@ class FaultScript {
                      c->pid, step_);
         if (f.restart_after_s) {
           restarts_.push_back(
-              {now + std::chrono::microseconds(std::llround(*f.restart_after_s * 1e6)), f.joint});
+              {now + std::chrono::microseconds(std::llround(*f.restart_after_s * 1e6)), f.joint,
+               c->args});
         }
       } else {
         std::vector<std::string> args = {injector_bin, "--joint", std::to_string(f.joint),
@@ -130,9 +131,8 @@ class FaultScript {
         ++it;
         continue;
       }
-      std::vector<std::string> args = {controller_bin, "--joint", std::to_string(it->joint)};
-      args.insert(args.end(), common.begin(), common.end());
-      children.push_back(spawn("armloop-controller " + std::to_string(it->joint), args));
+      // The same command line as the process it replaces.
+      children.push_back(spawn("armloop-controller " + std::to_string(it->joint), it->args));
       log(now, "restart_controller", it->joint, children.back().pid);
       spdlog::warn("fault script: started controller {} again (pid {}) at plant step {}", it->joint,
                    children.back().pid, step_);
@@ -158,6 +158,7 @@ class FaultScript {
   struct Restart {
     Clock::time_point at;
     int joint;
+    std::vector<std::string> args;  // the killed process's command line
   };
   static Child* controller_of(std::vector<Child>& children, int joint) {
     const std::string name = "armloop-controller " + std::to_string(joint);
@@ -280,12 +281,17 @@ int launch_distributed(const LaunchOptions& o) {
   if (!o.figures) sup.push_back("--no-figures");
   sup.insert(sup.end(), common.begin(), common.end());
   children.push_back(spawn("armloop-supervisor", sup));
+  // The loop's processes (plant, controllers) get the real-time flags.
+  std::vector<std::string> loop = common;
+  if (o.realtime.enabled) {
+    loop.insert(loop.end(), {"--realtime", "--rt-priority", std::to_string(o.realtime.priority)});
+  }
   std::vector<std::string> plant = {plant_bin};
-  plant.insert(plant.end(), common.begin(), common.end());
+  plant.insert(plant.end(), loop.begin(), loop.end());
   children.push_back(spawn("armloop-plant", plant));
   for (int j = 1; j <= joints; ++j) {
     std::vector<std::string> c = {controller_bin, "--joint", std::to_string(j)};
-    c.insert(c.end(), common.begin(), common.end());
+    c.insert(c.end(), loop.begin(), loop.end());
     children.push_back(spawn("armloop-controller " + std::to_string(j), c));
   }
   for (const Child& c : children) {
@@ -303,7 +309,7 @@ int launch_distributed(const LaunchOptions& o) {
   FaultScript script(cfg, o);
   bool interrupted = false;
   while (reap(children) > 0) {
-    script.poll(children, controller_bin, injector_bin, common);
+    script.poll(children, injector_bin, common);
     if (stop_requested()) {
       interrupted = true;
       std::fprintf(stderr, "armloop run: interrupted, stopping every process\n");

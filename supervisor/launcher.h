@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 
+#include "common/cli.h"
+
 namespace armloop::supervisor {
 
 struct LaunchOptions {
@@ -19,6 +21,7 @@ struct LaunchOptions {
   std::string profile = "default";
   std::string log_level = "warn";
   bool figures = true;
+  cli::RealtimeOptions realtime;  // passed to the plant and the controllers
 };
 
 // Returns the exit code: the supervisor's if it failed, else 1 if any other process failed,

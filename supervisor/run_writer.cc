@@ -282,12 +282,14 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   auto& tf = *timing_v.mutable_struct_value()->mutable_fields();
   tf["wall_time_s"] = number(timing.wall_time_s);
   tf["steps_per_second"] = number(timing.steps_per_second);
+  if (timing.first_step_s) tf["first_step_s"] = number(*timing.first_step_s);
   if (timing.loop) {
     const LoopTiming& l = *timing.loop;
     Value latency;
     auto& lf = *latency.mutable_struct_value()->mutable_fields();
     lf["p50"] = number(l.latency_p50_us);
     lf["p99"] = number(l.latency_p99_us);
+    lf["p999"] = number(l.latency_p999_us);
     lf["max"] = number(l.latency_max_us);
     tf["latency_us"] = latency;
     Value period;
@@ -296,6 +298,15 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
     pf["stddev"] = number(l.period_stddev_us);
     pf["max"] = number(l.period_max_us);
     tf["period_us"] = period;
+    if (mode == "freerun") {
+      Value jitter;
+      auto& jf = *jitter.mutable_struct_value()->mutable_fields();
+      jf["p50"] = number(l.jitter_p50_us);
+      jf["p99"] = number(l.jitter_p99_us);
+      jf["p999"] = number(l.jitter_p999_us);
+      jf["max"] = number(l.jitter_max_us);
+      tf["jitter_us"] = jitter;
+    }
     tf["missed_deadlines"] = number(static_cast<double>(l.missed_deadlines));
     tf["soft_timeouts"] = number(static_cast<double>(l.soft_timeouts));
     tf["max_command_age_steps"] = number(static_cast<double>(l.max_command_age_steps));

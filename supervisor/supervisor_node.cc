@@ -10,6 +10,7 @@
 #include <random>
 #include <vector>
 
+#include "common/cli.h"
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
@@ -95,6 +96,7 @@ class SupervisorRun {
     running_ = true;
     publish_events();
     const auto run_start = Clock::now();
+    first_step_s_ = std::chrono::duration<double>(run_start - cli::process_start()).count();
     spdlog::info("supervisor: run {:016x} started ({} steps, {})", run_id_, cfg_.steps, o_.mode);
     const bool ok = record(why);
     const double wall = std::chrono::duration<double>(Clock::now() - run_start).count();
@@ -506,12 +508,18 @@ class SupervisorRun {
   RunTiming timing(double wall) const {
     RunTiming t;
     t.wall_time_s = wall;
+    t.first_step_s = first_step_s_;
     t.steps_per_second = static_cast<double>(cfg_.steps) / wall;
     if (run_stats_) {
       LoopTiming l;
       l.latency_p50_us = run_stats_->latency_p50_us();
       l.latency_p99_us = run_stats_->latency_p99_us();
+      l.latency_p999_us = run_stats_->latency_p999_us();
       l.latency_max_us = run_stats_->latency_max_us();
+      l.jitter_p50_us = run_stats_->jitter_p50_us();
+      l.jitter_p99_us = run_stats_->jitter_p99_us();
+      l.jitter_p999_us = run_stats_->jitter_p999_us();
+      l.jitter_max_us = run_stats_->jitter_max_us();
       l.period_mean_us = run_stats_->period_mean_us();
       l.period_stddev_us = run_stats_->period_stddev_us();
       l.period_max_us = run_stats_->period_max_us();
@@ -597,6 +605,7 @@ class SupervisorRun {
 
   SupervisorOptions o_;
   RunConfig cfg_;
+  std::optional<double> first_step_s_;  // process start -> run start [s]
   std::string text_;
   std::vector<std::string> weights_;
   int n_;

@@ -135,12 +135,15 @@ add_test(NAME distributed_monitor COMMAND ${distributed_test} monitor 76)
 set(faults_test bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/faults_test.sh
     ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 add_test(NAME faults_kill_freerun COMMAND ${faults_test} kill_freerun 87 42 4 5)  # 20 kills
+# The same at 100 Hz, for ThreadSanitizer builds (scripts/test), whose DDS is too slow for the
+# 3-period detection at 500 Hz (1956 missed periods in 5750 there); 6 kills.
+add_test(NAME faults_kill_freerun_100hz COMMAND ${faults_test} kill_freerun 96 7 2 3 0.01)
 add_test(NAME faults_kill_lockstep COMMAND ${faults_test} kill_lockstep 88)
 add_test(NAME faults_drop_window COMMAND ${faults_test} drop_window 89)
 add_test(NAME faults_plant_kill COMMAND ${faults_test} plant_kill 90)
 add_test(NAME faults_supervisor_kill COMMAND ${faults_test} supervisor_kill 91)
 add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
-set_tests_properties(faults_kill_freerun faults_kill_lockstep faults_drop_window faults_plant_kill
+set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window faults_plant_kill
                      faults_supervisor_kill faults_plant_restart
                      PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
@@ -164,3 +167,4 @@ set_tests_properties(distributed_freerun distributed_missing_controller
 # It compares /dev/shm before and after: nothing else may run meanwhile.
 set_tests_properties(distributed_sigint PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)
 add_subdirectory(hosts)
+add_subdirectory(bench)

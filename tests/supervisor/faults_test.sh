@@ -2,10 +2,12 @@
 # Fault suites (docs/faults.md): real processes over Fast DDS on loopback, killed by their PID.
 #   faults_test.sh BUILD_DIR SOURCE_DIR CASE DOMAIN [ARGS]
 # Cases:
-#   kill_freerun DOMAIN SEED RUNS KILLS  RUNS free runs (2 s per kill), each with KILLS scripted SIGKILLs of
-#                 a controller at seeded random steps, each restarted 0.2 s later: every kill is
-#                 detected within the bound and held, every restart resumes from its checkpoint and
-#                 hands over within the torque-step bound, no NaN, the record is complete
+#   kill_freerun DOMAIN SEED RUNS KILLS [DT]  RUNS free runs (2 s per kill), each with KILLS
+#                 scripted SIGKILLs of a controller at seeded random steps, each restarted 0.2 s
+#                 later: every kill is detected within the bound and held, every restart resumes
+#                 from its checkpoint and hands over within the torque-step bound, no NaN, the
+#                 record is complete. DT: the step (default the paper's 0.002 s); 0.01 for
+#                 ThreadSanitizer builds, whose DDS is too slow for 3 periods of 2 ms
 #   kill_lockstep DOMAIN   a 20 s lockstep run with controller 1 killed: lost after the lockstep
 #                 timeout, held, back (resumed) after its restart, the run completes
 #   drop_window DOMAIN     joint 2's commands dropped for 0.2 s in a free run: lost, held, back
@@ -57,16 +59,17 @@ PY
 
 case $case_name in
   kill_freerun)
-    domain=$1 seed=$2 runs=$3 kills=$4
+    domain=$1 seed=$2 runs=$3 kills=$4 dt=${5:-0.002}
     limit=400 ramp=50
     detect=()
     jumps=()
     for r in $(seq 1 "$runs"); do
       # Seeded kill times, one per 2 s slot: restart 0.2 s later; a restarted process took up to
       # 1.3 s to resume under AddressSanitizer, and must have before the next kill.
-      "$py" - "$seed" "$r" "$kills" "$limit" "$ramp" > "$tmp/kill-$r.textproto" << 'PY'
+      "$py" - "$seed" "$r" "$kills" "$limit" "$ramp" "$dt" > "$tmp/kill-$r.textproto" << 'PY'
 import random, sys
-seed, run, kills, limit, ramp = (int(a) for a in sys.argv[1:])
+seed, run, kills, limit, ramp = (int(a) for a in sys.argv[1:6])
+dt = float(sys.argv[6])
 rng = random.Random(seed * 1000 + run)
 print('name: "kill-freerun-%d"' % run)
 print('duration_s: %.1f' % (0.5 + 2.0 * kills + 1.0))
@@ -74,6 +77,7 @@ print('reference { paper_eq23 {} }')
 print('events { t_s: 2.0 payload { mass_kg: 8 } }')
 print('controller { joint: 0 neuro_pid { variant: "normalized" initial_gains { omega_rad_s: 10 } } }')
 print('seed: %d' % run)
+print('dt: %g' % dt)
 print('torque_limit: %d' % limit)
 print('faults {')
 print('  fallback: "hold" ramp_steps: %d checkpoint_period_s: 0.05' % ramp)
