@@ -148,9 +148,9 @@ fdds::Topic* Participant::topic_of(const std::string& name, fdds::TopicDataType*
 
 namespace {
 
-// " in partition P (not permitted?)" for a refused entity in a partition, "" outside one.
+// " in partition P" for an entity in a partition, "" outside one.
 std::string where(const std::string& partition) {
-  return partition.empty() ? "" : " in partition " + partition + " (not permitted?)";
+  return partition.empty() ? "" : " in partition " + partition;
 }
 
 }  // namespace
@@ -188,7 +188,9 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriter
   fdds::DataWriter* w = pub->create_datawriter(topic, q, listener);
   if (w == nullptr) {
     throw std::runtime_error("DDS: cannot create a writer on " + topic->get_name() +
-                             where(partition));
+                             where(partition) +
+                             " (its QoS inconsistent, or access control "
+                             "does not permit it: Fast DDS's log says which)");
   }
   writers_.emplace_back(pub, w);
   return w;
@@ -203,7 +205,9 @@ fdds::DataReader* Participant::reader(fdds::TopicDescription* topic, const fdds:
   fdds::DataReader* r = sub->create_datareader(topic, q, listener);
   if (r == nullptr) {
     throw std::runtime_error("DDS: cannot create a reader on " + topic->get_name() +
-                             where(partition));
+                             where(partition) +
+                             " (its QoS inconsistent, or access control "
+                             "does not permit it: Fast DDS's log says which)");
   }
   readers_.emplace_back(sub, r);
   return r;

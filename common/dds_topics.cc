@@ -1,5 +1,7 @@
 #include "common/dds_topics.h"
 
+#include "common/joint_vector.h"
+
 namespace armloop::dds {
 
 namespace {
@@ -57,15 +59,30 @@ fdds::DataWriterQos loop_writer_qos() {
   // samples. With keep-last 64, and even 1000, the supervisor lost PlantState samples when other
   // participants joined during a run (measured). Best-effort watchers (armloop top) never block it.
   qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  qos.resource_limits().max_samples = 32000;  // >= max_instances x max_samples_per_instance
+  // Up to 2000 samples per instance (4 s at 500 Hz; an unkeyed topic's writer may hold all
+  // 32000): room for a recorder that lags while participants join (with 2000 in all, PlantState
+  // samples were dropped when a monitor joined a fast lockstep run). The history grows on
+  // demand, so data-sharing is off: it preallocates max_samples x the sample's size up front
+  // (a 31 MB PlantState segment in the plant); the shared-memory transport serves the same host.
+  qos.resource_limits().max_samples = 32000;
   qos.resource_limits().max_instances = 16;
-  qos.resource_limits().max_samples_per_instance = 2000;  // 4 s at 500 Hz
+  qos.resource_limits().max_samples_per_instance = 2000;
+  qos.data_sharing().off();
   qos.reliability().max_blocking_time = duration(std::chrono::seconds(2));
   // Heartbeats every 100 ms (Fast DDS: 3 s): after a link outage a reader asks for what it
   // missed on the next heartbeat, so this bounds the recovery (docs/multi-host.md).
   qos.reliable_writer_qos().times.heartbeatPeriod = duration(std::chrono::milliseconds(100));
   qos.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  return qos;
+}
+
+fdds::DataWriterQos statistics_writer_qos() {
+  fdds::DataWriterQos qos = loop_writer_qos();
+  // About one sample a second: 64 are a minute of a recorder that does not read.
+  qos.resource_limits().max_samples = 64;
+  qos.resource_limits().max_instances = 1;
+  qos.resource_limits().max_samples_per_instance = 64;
   return qos;
 }
 
@@ -90,6 +107,13 @@ fdds::DataReaderQos loop_reader_qos(bool keep_all) {
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   if (keep_all) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+    // Fast DDS's defaults (10 instances, 400 samples each) were too small: a recorder that
+    // drains in 10 ms batches lost PlantState samples (400 are 0.14 s of a fast lockstep run),
+    // and an arm of 11..16 joints has more instances. Room for every joint's instance and 2 s of
+    // a fast run each; the history grows as needed.
+    qos.resource_limits().max_instances = kMaxJoints;
+    qos.resource_limits().max_samples_per_instance = 4000;
+    qos.resource_limits().max_samples = kMaxJoints * 4000;
   } else {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 1;

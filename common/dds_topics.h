@@ -46,6 +46,8 @@ fdds::DataReaderQos event_reader_qos();
 // otherwise the newest sample per instance.
 fdds::DataWriterQos loop_writer_qos();
 fdds::DataReaderQos loop_reader_qos(bool keep_all);
+// The plant's LoopStatistics writer: as loop_writer_qos, at most 64 samples kept.
+fdds::DataWriterQos statistics_writer_qos();
 // The plant's JointState writer: reliable, keep last 500 per joint, never blocks the plant.
 fdds::DataWriterQos joint_state_writer_qos();
 // Status writers with the liveliness lease above.

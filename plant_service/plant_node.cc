@@ -94,7 +94,7 @@ class PlantRun {
     event_reader_ = p_.reader(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
                               dds::event_reader_qos());
     stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
-                              dds::loop_writer_qos());
+                              dds::statistics_writer_qos());
     status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
                                dds::status_reader_qos());
     status_watch_ = std::make_unique<dds::StatusWatch>(status_reader_);
@@ -221,14 +221,20 @@ class PlantRun {
     state_.safe_hold_mask(k == 0 ? 0u : hold_.hold_mask());
     state_.lost_mask(k == 0 ? 0u : hold_.lost_mask());
     state_.payload_mass(s.payload_kg);
-    state_writer_->write(&state_);
+    if (!state_writer_->write(&state_) && !recorder_drop_warned_) {
+      // A reliable reader held the keep-all history full for max_blocking_time: this step's
+      // record is lost (the supervisor names the step). Said once; rare by construction.
+      recorder_drop_warned_ = true;
+      spdlog::warn("plant: step {}: PlantState not sent (a recorder did not keep up for 2 s)", k);
+    }
   }
 
   // Measures and publishes state k (PlantState, then each joint's JointState).
   void publish_step(std::uint64_t k) {
     const PlantState& s = plant_.state();
     sensor_.measure(s.q, s.qdot, q_meas_, qdot_meas_);
-    publish_state(k);
+    // The controllers' states first: they are the loop's critical path; the recorder's
+    // PlantState after them.
     published_ns_ = wall_now_ns();
     for (int i = 0; i < n_; ++i) {
       joint_.joint(static_cast<std::uint16_t>(i + 1));
@@ -238,6 +244,7 @@ class PlantRun {
       joint_.qdot(qdot_meas_[i]);
       joint_writers_[static_cast<std::size_t>(i)]->write(&joint_);
     }
+    publish_state(k);
   }
 
   // Takes every command received; accepts those of this run for step `k` (lockstep) or for any
@@ -491,6 +498,7 @@ class PlantRun {
   std::chrono::milliseconds loss_timeout_;  // lockstep: a joint this late is lost
   std::uint32_t rejoining_ = 0;             // lockstep: lost joints whose controller is back
   LoopStatisticsAccumulator stats_;
+  bool recorder_drop_warned_ = false;
   fdds::DataWriter* state_writer_ = nullptr;
   std::vector<fdds::DataWriter*> joint_writers_;  // [i]: joint i + 1's partition
   fdds::DataWriter* stats_writer_ = nullptr;

@@ -8,6 +8,8 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "common/cli.h"
@@ -33,6 +35,9 @@ namespace {
 namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
 using eprosima::fastrtps::types::ReturnCode_t;
+
+// The recorder drains its readers this often during a run.
+constexpr std::chrono::milliseconds kRecordBatch{10};
 
 struct PeerStatus {
   msg::ParticipantStatus last;
@@ -354,7 +359,10 @@ class SupervisorRun {
     std::uint64_t next_progress = cfg_.steps / 10;
     const bool tty = isatty(fileno(stderr)) != 0;
     while (true) {
-      state_reader_->wait_for_unread_message({0, 20000000});
+      // In batches: the recorder is off the loop's critical path, and waking for each of the
+      // 1 + 2n samples of a step took CPU from the plant and the controllers (2 cores, 4
+      // processes; docs/performance.md). The readers keep every sample meanwhile.
+      std::this_thread::sleep_for(kRecordBatch);
       if (drain()) last_sample = Clock::now();
       poll_status();
       complete_up_to(cfg_.steps);

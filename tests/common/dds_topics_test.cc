@@ -31,6 +31,15 @@ TEST(DdsTopicsTest, LoopReadersKeepAllOrTheNewest) {
   EXPECT_EQ(loop_reader_qos(false).history().depth, 1);
 }
 
+TEST(DdsTopicsTest, LoopWritersBoundTheirHistoryPerWriter) {
+  // Same-host data-sharing would preallocate max_samples samples (docs/performance.md, footprint).
+  EXPECT_EQ(loop_writer_qos().history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(loop_writer_qos().resource_limits().max_samples_per_instance, 2000);
+  EXPECT_EQ(loop_writer_qos().data_sharing().kind(), fdds::OFF);
+  EXPECT_EQ(statistics_writer_qos().resource_limits().max_samples, 64);
+  EXPECT_EQ(statistics_writer_qos().reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+}
+
 TEST(DdsTopicsTest, StatusLivelinessLeaseAndDeadline) {
   EXPECT_EQ(status_writer_qos().liveliness().lease_duration.seconds, 1);
   EXPECT_EQ(status_reader_qos().liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);

@@ -149,7 +149,9 @@ case $case_name in
       if kill -0 "$pid" 2> /dev/null; then fail "child $pid still running after the launcher exited"; fi
     done
     shm_after=$(ls /dev/shm | sort)
-    [[ "$shm_before" == "$shm_after" ]] || fail "shared-memory segments left: $(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')"
+    # New segments only: others' may come and go meanwhile (they are not this run's).
+    left=$(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')
+    [[ -z $left ]] || fail "shared-memory segments left: $left"
     log "SIGINT: launcher exit 130, ${#children[@]} children gone, /dev/shm as before"
     ;;
   monitor)
