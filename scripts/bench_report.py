@@ -211,17 +211,23 @@ results["startup"] = {"first_step_s": med(first)}
 results["detection"] = {"periods": med(periods)}
 
 # --- 5 footprint --------------------------------------------------------------------------------
-rss = {}
+# --realtime runs (fr-fifo-*) lock every mapped page (mlockall), thread stacks included: their
+# resident size is the locked footprint, shown apart from the goal's.
+rss, locked = {}, {}
 for path in glob.glob(os.path.join(out, "*", "processes.csv")):
+    into = locked if os.path.basename(os.path.dirname(path)).startswith("fr-fifo-") else rss
     for r in csv.DictReader(open(path)):
         name = re.sub(r" \d+$", "", r["name"])
-        rss.setdefault(name, []).append(float(r["peak_rss_mb"]))
+        into.setdefault(name, []).append(float(r["peak_rss_mb"]))
 for name in sorted(rss):
     s = spread(rss[name])
     row("5 footprint", "peak RSS " + name, s, "MB", "<= 30 MB", s["max"] <= 30)
+for name in sorted(locked):
+    row("5 footprint", "  locked with --realtime: " + name, spread(locked[name]), "MB")
 all_rss = [x for xs in rss.values() for x in xs]
 results["rss_mb"] = {"max": max(all_rss) if all_rss else None,
-                     "per_process": {k: max(v) for k, v in rss.items()}}
+                     "per_process": {k: max(v) for k, v in rss.items()},
+                     "locked_realtime": {k: max(v) for k, v in locked.items()}}
 
 # --- 6 scale ------------------------------------------------------------------------------------
 def sweep_wall(w):

@@ -42,6 +42,16 @@ Value number_or_null(const std::optional<double>& v) {
   }
   return x;
 }
+// {"p50": ..., "p99": ..., "p999": ..., "max": ...}
+Value quantiles(double p50, double p99, double p999, double max) {
+  Value v;
+  auto& f = *v.mutable_struct_value()->mutable_fields();
+  f["p50"] = number(p50);
+  f["p99"] = number(p99);
+  f["p999"] = number(p999);
+  f["max"] = number(max);
+  return v;
+}
 Value text(const std::string& s) {
   Value x;
   x.set_string_value(s);
@@ -285,13 +295,8 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   if (timing.first_step_s) tf["first_step_s"] = number(*timing.first_step_s);
   if (timing.loop) {
     const LoopTiming& l = *timing.loop;
-    Value latency;
-    auto& lf = *latency.mutable_struct_value()->mutable_fields();
-    lf["p50"] = number(l.latency_p50_us);
-    lf["p99"] = number(l.latency_p99_us);
-    lf["p999"] = number(l.latency_p999_us);
-    lf["max"] = number(l.latency_max_us);
-    tf["latency_us"] = latency;
+    tf["latency_us"] =
+        quantiles(l.latency_p50_us, l.latency_p99_us, l.latency_p999_us, l.latency_max_us);
     Value period;
     auto& pf = *period.mutable_struct_value()->mutable_fields();
     pf["mean"] = number(l.period_mean_us);
@@ -299,13 +304,8 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
     pf["max"] = number(l.period_max_us);
     tf["period_us"] = period;
     if (mode == "freerun") {
-      Value jitter;
-      auto& jf = *jitter.mutable_struct_value()->mutable_fields();
-      jf["p50"] = number(l.jitter_p50_us);
-      jf["p99"] = number(l.jitter_p99_us);
-      jf["p999"] = number(l.jitter_p999_us);
-      jf["max"] = number(l.jitter_max_us);
-      tf["jitter_us"] = jitter;
+      tf["jitter_us"] =
+          quantiles(l.jitter_p50_us, l.jitter_p99_us, l.jitter_p999_us, l.jitter_max_us);
     }
     tf["missed_deadlines"] = number(static_cast<double>(l.missed_deadlines));
     tf["soft_timeouts"] = number(static_cast<double>(l.soft_timeouts));

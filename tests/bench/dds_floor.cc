@@ -67,6 +67,29 @@ fdds::DomainParticipant* make_participant(int domain, const std::string& transpo
   return p;
 }
 
+// A participant with both types registered and both topics made.
+struct FloorParticipant {
+  fdds::DomainParticipant* p;
+  fdds::Topic* state_topic;
+  fdds::Topic* command_topic;
+};
+
+FloorParticipant make_floor_participant(int domain, const std::string& transport,
+                                        const std::string& name) {
+  auto* p = make_participant(domain, transport, name);
+  fdds::TypeSupport st(new ddsfloor::StatePubSubType()), ct(new ddsfloor::CommandPubSubType());
+  st.register_type(p);
+  ct.register_type(p);
+  auto* state_topic =
+      p->create_topic("floor/joint_state", st.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  auto* command_topic =
+      p->create_topic("floor/joint_command", ct.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (state_topic == nullptr || command_topic == nullptr) {
+    throw std::runtime_error("cannot create the topics");
+  }
+  return {p, state_topic, command_topic};
+}
+
 // The QoS armloop's loop topics use (common/dds_topics.cc), restated.
 fdds::DataWriterQos writer_qos(bool keep_last_500, bool udp) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
@@ -151,14 +174,8 @@ class ControllerListener : public fdds::DataReaderListener {
 
 int run_controller(int domain, const std::string& transport, int joint, int timeout_s) {
   const bool udp = transport == "udp";
-  auto* p = make_participant(domain, transport, "floor-controller-" + std::to_string(joint));
-  fdds::TypeSupport st(new ddsfloor::StatePubSubType()), ct(new ddsfloor::CommandPubSubType());
-  st.register_type(p);
-  ct.register_type(p);
-  auto* state_topic =
-      p->create_topic("floor/joint_state", st.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* command_topic =
-      p->create_topic("floor/joint_command", ct.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  const auto [p, state_topic, command_topic] =
+      make_floor_participant(domain, transport, "floor-controller-" + std::to_string(joint));
   auto* pub = p->create_publisher(in_partition<fdds::PublisherQos>(partition(joint)));
   auto* sub = p->create_subscriber(in_partition<fdds::SubscriberQos>(partition(joint)));
   auto* writer = pub->create_datawriter(command_topic, writer_qos(false, udp));
@@ -243,14 +260,8 @@ class PlantLoop : public fdds::DataReaderListener {
 int run_plant(int domain, const std::string& transport, int joints, std::uint32_t steps,
               int timeout_s) {
   const bool udp = transport == "udp";
-  auto* p = make_participant(domain, transport, "floor-plant");
-  fdds::TypeSupport st(new ddsfloor::StatePubSubType()), ct(new ddsfloor::CommandPubSubType());
-  st.register_type(p);
-  ct.register_type(p);
-  auto* state_topic =
-      p->create_topic("floor/joint_state", st.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-  auto* command_topic =
-      p->create_topic("floor/joint_command", ct.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  const auto [p, state_topic, command_topic] =
+      make_floor_participant(domain, transport, "floor-plant");
   std::vector<fdds::DataWriter*> writers;
   for (int j = 1; j <= joints; ++j) {
     auto* pub = p->create_publisher(in_partition<fdds::PublisherQos>(partition(j)));

@@ -1,6 +1,11 @@
 #include "common/cli.h"
 
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <stdexcept>
+#include <string>
 
 #include "common/errors.h"
 
@@ -34,6 +39,30 @@ TEST(CliTest, BadFlagsExitTwo) {
 TEST(CliTest, UnknownLogLevelIsAConfigError) {
   EXPECT_THROW(apply_log_level("loud"), ConfigError);
   EXPECT_NO_THROW(apply_log_level("warn"));
+}
+
+TEST(CliTest, RealtimeIsOffUnlessAsked) {
+  apply_realtime(RealtimeOptions{});
+  EXPECT_NE(sched_getscheduler(0), SCHED_FIFO);
+}
+
+// Root (CI, this bench) gets SCHED_FIFO; anyone else a runtime_error that names the flag.
+TEST(CliTest, RealtimeAppliesSchedFifoOrSaysWhyNot) {
+  RealtimeOptions rt;
+  rt.enabled = true;
+  rt.priority = 10;
+  try {
+    apply_realtime(rt);
+    EXPECT_EQ(sched_getscheduler(0), SCHED_FIFO);
+    sched_param sp{};
+    EXPECT_EQ(sched_getparam(0, &sp), 0);
+    EXPECT_EQ(sp.sched_priority, 10);
+    sp.sched_priority = 0;  // back to normal for the rest of this test binary
+    sched_setscheduler(0, SCHED_OTHER, &sp);
+    munlockall();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--realtime"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
