@@ -79,6 +79,9 @@ joints_of() {
 # per joint, each on its host; waits for the supervisor, returns its exit code. The profile of
 # each process is "$(profile_of HOST)" (default: the udp profile everywhere).
 profile_of() { echo udp; }
+# How long each process waits for the others to match (its flags): the defaults (30 s) unless a
+# case needs more.
+wait_flags=()
 sup_pid=""
 bench_pids=()
 bench_start() {
@@ -86,13 +89,14 @@ bench_start() {
   joints=$(joints_of "$scenario")
   bench_pids=()
   host_run sup "$limit" "$tmp/supervisor.log" "$supervisor" "$scenario" --mode "$mode" --out "$out" \
-    --no-figures --domain "$domain" --profile "$(profile_of sup)"
+    --no-figures --domain "$domain" --profile "$(profile_of sup)" ${wait_flags[@]+"${wait_flags[@]:0:2}"}
   sup_pid=$host_last_pid
-  host_run plant "$limit" "$tmp/plant.log" "$plant" --domain "$domain" --profile "$(profile_of plant)"
+  host_run plant "$limit" "$tmp/plant.log" "$plant" --domain "$domain" --profile "$(profile_of plant)" \
+    ${wait_flags[@]+"${wait_flags[@]}"}
   bench_pids+=("$host_last_pid")
   for j in $(seq 1 "$joints"); do
     host_run "c$j" "$limit" "$tmp/controller-$j.log" "$controller" --joint "$j" --domain "$domain" \
-      --profile "$(profile_of "c$j")"
+      --profile "$(profile_of "c$j")" ${wait_flags[@]+"${wait_flags[@]}"}
     bench_pids+=("$host_last_pid")
   done
 }
@@ -118,6 +122,10 @@ wait_for_log() {
 # secure.xml).
 secure_profiles() {
   "$src/scripts/make-pki" "$tmp/pki" --joints 2 > /dev/null
+  # Fast DDS 2.9 resends a lost authentication handshake after 0.5 s, doubling each time (not
+  # configurable): two or three lost at start-up put the match past the default 30 s (seen once
+  # in CI-like runs: nothing matched in 30 s). 75 s covers seven resends (docs/multi-host.md).
+  wait_flags=(--ready-timeout-s 75 --scenario-timeout-s 75)
   profile_of() {
     case $1 in
       sup) echo "$tmp/pki/supervisor/secure.xml" ;;
@@ -331,14 +339,17 @@ PY
     log "secured:   $(rate "$tmp/secure")"
     ;;
   intruder)
-    scenario="$src/tests/hosts/data/link-10s.textproto"
+    # 40 s (20000 steps, about 25 s secured here): the intruders' joins (secured handshakes, a
+    # few seconds each, one after another) all happen while the plant still steps; with 10 s a
+    # faster bench ended before the last injector's 200 commands reached it.
+    scenario="$src/tests/hosts/data/intruder-40s.textproto"
     hosts_extra="x1 x2 x3"
     hosts_up "$domain" 2
     inprocess "$scenario" "$tmp/ref"
     secure_profiles
     "$src/scripts/make-pki" "$tmp/rogue" --joints 2 --name rogue > /dev/null
     bench_start lockstep "$scenario" "$tmp/run"
-    wait_for_log "$tmp/supervisor.log" "step 500/5000" 90 || fail "the secured run did not reach step 500"
+    wait_for_log "$tmp/supervisor.log" "step 2000/20000" 120 || fail "the secured run did not reach step 2000"
     echo_pids=()
     echo_on() {  # echo_on HOST NAME PROFILE: 3 s of joint commands and plant states seen
       host_run "$1" 60 "$tmp/echo-$2-cmd.log" "$armloop" echo joint_command --duration-s 3 \
