@@ -229,7 +229,7 @@ class PlantRun {
     }
   }
 
-  // Measures and publishes state k (PlantState, then each joint's JointState).
+  // Measures and publishes state k (each joint's JointState, then PlantState).
   void publish_step(std::uint64_t k) {
     const PlantState& s = plant_.state();
     sensor_.measure(s.q, s.qdot, q_meas_, qdot_meas_);

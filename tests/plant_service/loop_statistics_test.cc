@@ -50,6 +50,29 @@ TEST(LoopStatisticsTest, WindowsRestartWhileTheRunKeepsEverything) {
   EXPECT_EQ(run.missed_deadlines(), 1u);
 }
 
+TEST(LoopStatisticsTest, JitterIsTheDistanceOfEachPeriodFromTheNominal) {
+  LoopStatisticsAccumulator acc(10, 1, 2000.0);  // nominal 2 ms
+  const Clock::time_point t0 = Clock::now();
+  // Periods 2000, 2100, 1900, 2500 us: jitter 0, 100, 100, 500.
+  acc.add_step(t0);
+  acc.add_step(t0 + std::chrono::microseconds(2000));
+  acc.add_step(t0 + std::chrono::microseconds(4100));
+  acc.add_step(t0 + std::chrono::microseconds(6000));
+  acc.add_step(t0 + std::chrono::microseconds(8500));
+  const msg::LoopStatistics s = acc.sample(true);
+  EXPECT_NEAR(s.jitter_p50_us(), 100.0, 1e-6);
+  EXPECT_NEAR(s.jitter_p99_us(), 500.0, 1e-6);
+  EXPECT_NEAR(s.jitter_max_us(), 500.0, 1e-6);
+}
+
+TEST(LoopStatisticsTest, NoJitterWithoutANominalPeriod) {
+  LoopStatisticsAccumulator acc(10, 1);  // lockstep: no nominal period
+  const Clock::time_point t0 = Clock::now();
+  acc.add_step(t0);
+  acc.add_step(t0 + std::chrono::microseconds(3000));
+  EXPECT_EQ(acc.sample(true).jitter_max_us(), 0.0);
+}
+
 TEST(LoopStatisticsTest, StorageIsBoundedByTheReservation) {
   LoopStatisticsAccumulator acc(2, 1);  // room for 2 latencies: later ones are not stored
   for (int i = 0; i < 5; ++i) acc.add_latency(static_cast<double>(i));
