@@ -44,6 +44,10 @@ cleanup() {
     kill -KILL "$dockerd_pid" 2> /dev/null
     ip link delete "al$$" 2> /dev/null
   fi
+  # dockerd leaves its exec root's netns/default bind-mounted: unmount what is under tmp.
+  awk -v t="$tmp" 'index($2, t) == 1 { print $2 }' /proc/mounts | sort -r | while read -r m; do
+    umount "$m" 2> /dev/null
+  done
   rm -rf "$tmp"
 }
 trap cleanup EXIT
