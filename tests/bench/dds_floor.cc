@@ -14,7 +14,8 @@
 //
 //   armloop-bench-dds-floor --role plant --joints 2 --steps 20000 [--transport udp]
 //   armloop-bench-dds-floor --role controller --joint 1 [--transport udp]
-// The plant prints {"steps": ..., "seconds": ..., "steps_per_s": ...}; the controllers exit when
+// The plant prints {"steps": ..., "seconds": ..., "steps_per_s": ..., "resends": ...} (steps 1..
+// timed; a stalled step is sent again after 100 ms, see PlantLoop::wait); the controllers exit when
 // the plant's states stop (its last sample has step = UINT32_MAX).
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -179,9 +180,16 @@ int run_controller(int domain, const std::string& transport, int joint, int time
   auto* pub = p->create_publisher(in_partition<fdds::PublisherQos>(partition(joint)));
   auto* sub = p->create_subscriber(in_partition<fdds::SubscriberQos>(partition(joint)));
   auto* writer = pub->create_datawriter(command_topic, writer_qos(false, udp));
+  if (writer == nullptr) throw std::runtime_error("cannot create the command writer");
+  // The state reader comes only once the plant's command reader has matched this writer: an
+  // answer written before that would reach no one (volatile), and the plant would wait for it.
+  if (!wait_matched(writer, 1, std::chrono::seconds(timeout_s))) {
+    std::fprintf(stderr, "armloop-bench-dds-floor: the plant never matched joint %d\n", joint);
+    return 1;
+  }
   ControllerListener listener(writer, joint);
   auto* reader = sub->create_datareader(state_topic, reader_qos(udp), &listener);
-  if (writer == nullptr || reader == nullptr) throw std::runtime_error("cannot create endpoints");
+  if (reader == nullptr) throw std::runtime_error("cannot create the state reader");
   const auto end = Clock::now() + std::chrono::seconds(timeout_s);
   while (!listener.done_ && Clock::now() < end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -200,8 +208,8 @@ class PlantLoop : public fdds::DataReaderListener {
       : writers_(std::move(writers)), steps_(steps), n_(static_cast<int>(writers_.size())) {}
 
   void start() {
-    begin_ = Clock::now();
-    publish(0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    publish(0, all_);
   }
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
@@ -209,21 +217,43 @@ class PlantLoop : public fdds::DataReaderListener {
     while (reader->take_next_sample(&command, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data || command.step() != k_) continue;
       std::lock_guard<std::mutex> lock(mutex_);
-      if (command.step() != k_ || ++answered_ < n_) continue;
+      if (command.step() != k_ || command.joint() < 1 || command.joint() > n_) continue;
+      // One bit per joint: a state sent again (see wait) may be answered twice.
+      answered_ |= 1u << (command.joint() - 1u);
+      if (answered_ != all_) continue;
       answered_ = 0;
+      // The clock starts when step 0 is answered: it leaves out discovery's first hiccup (a
+      // resent step 0), so a stall there cannot make the floor look slower than it is.
+      if (k_ == 0) begin_ = Clock::now();
       if (++k_ == steps_) {
         end_ = Clock::now();
         finished_ = true;
         cv_.notify_all();
         continue;
       }
-      publish(k_);
+      publish(k_, all_);
     }
   }
+  // Waits until the last step is answered. Discovery is asymmetric: a controller's reader may not
+  // know the plant's writer yet when the plant's writer already knows the reader, and a volatile
+  // reader may then drop the first state. So a step that stalls for 100 ms is sent again to the
+  // joints that have not answered it (armloop's plant does the same for a rejoining controller).
   bool wait(std::chrono::seconds limit) {
+    const auto end = Clock::now() + limit;
     std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_for(lock, limit, [&] { return finished_; });
+    std::uint32_t last_k = k_;
+    while (!finished_) {
+      if (cv_.wait_for(lock, std::chrono::milliseconds(100), [&] { return finished_; })) break;
+      if (Clock::now() >= end) return false;
+      if (k_ == last_k) {
+        ++resends_;
+        publish(k_, ~answered_ & all_);
+      }
+      last_k = k_;
+    }
+    return true;
   }
+  std::uint32_t resends() const { return resends_; }
   void finish() {
     for (int i = 0; i < n_; ++i) {
       state_.joint(static_cast<std::uint16_t>(i + 1));
@@ -235,8 +265,9 @@ class PlantLoop : public fdds::DataReaderListener {
   std::uint32_t steps_done() const { return k_; }
 
  private:
-  void publish(std::uint32_t k) {
+  void publish(std::uint32_t k, std::uint32_t joints) {
     for (int i = 0; i < n_; ++i) {
+      if ((joints & (1u << i)) == 0) continue;
       state_.joint(static_cast<std::uint16_t>(i + 1));
       state_.run_id(0x600dULL);
       state_.step(k);
@@ -248,9 +279,11 @@ class PlantLoop : public fdds::DataReaderListener {
   std::vector<fdds::DataWriter*> writers_;
   const std::uint32_t steps_;
   const int n_;
+  const std::uint32_t all_ = (n_ >= 32 ? ~0u : (1u << n_) - 1u);  // one bit per joint
   std::atomic<std::uint32_t> k_{0};
-  int answered_ = 0;
-  ddsfloor::State state_;  // written under mutex_ (or before the first command)
+  std::uint32_t answered_ = 0;  // joints that answered step k_, under mutex_
+  std::uint32_t resends_ = 0;   // under mutex_
+  ddsfloor::State state_;       // written under mutex_ (or before the first command)
   std::mutex mutex_;
   std::condition_variable cv_;
   bool finished_ = false;
@@ -285,11 +318,14 @@ int run_plant(int domain, const std::string& transport, int joints, std::uint32_
   const auto end = Clock::now() + std::chrono::seconds(timeout_s);
   for (auto* r : readers) {
     fdds::SubscriptionMatchedStatus s;
-    do {
-      r->get_subscription_matched_status(s);
-      if (s.current_count >= 1) break;
+    for (r->get_subscription_matched_status(s); s.current_count < 1;
+         r->get_subscription_matched_status(s)) {
+      if (Clock::now() >= end) {
+        std::fprintf(stderr, "armloop-bench-dds-floor: a controller's writer never matched\n");
+        return 1;
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (Clock::now() < end);
+    }
   }
   loop.start();
   const bool ok = loop.wait(std::chrono::seconds(timeout_s));
@@ -302,9 +338,9 @@ int run_plant(int domain, const std::string& transport, int joints, std::uint32_
   } else {
     std::printf(
         "{\"transport\": \"%s\", \"joints\": %d, \"steps\": %u, \"seconds\": %.4f, "
-        "\"steps_per_s\": %.1f}\n",
+        "\"steps_per_s\": %.1f, \"resends\": %u}\n",
         transport.c_str(), joints, steps, loop.seconds(),
-        static_cast<double>(steps) / loop.seconds());
+        static_cast<double>(steps - 1) / loop.seconds(), loop.resends());
   }
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
@@ -331,8 +367,8 @@ int main(int argc, char** argv) {
   app.add_option("--joints", joints, "plant: how many controllers")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
-  app.add_option("--steps", steps, "plant: lockstep steps to time")
-      ->check(CLI::Range(1u, 10000000u))
+  app.add_option("--steps", steps, "plant: lockstep steps to run (steps 1.. are timed)")
+      ->check(CLI::Range(2u, 10000000u))
       ->capture_default_str();
   app.add_option("--timeout-s", timeout_s, "give up after this long")
       ->check(CLI::Range(1, 3600))
