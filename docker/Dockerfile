@@ -1,6 +1,6 @@
-# armloop in a container (issue 7, docs/containers.md once the test passes). One image for every
-# role: the command picks it (armloop-plant, armloop-controller --joint N, armloop-supervisor, or
-# the launcher armloop). Build from the repository's root:
+# armloop in a container (issue 7, docs/containers.md). One image for every role: the command
+# picks it (armloop-plant, armloop-controller --joint N, armloop-supervisor, the launcher armloop,
+# or fast-discovery-server for compose's discovery profile). Build from the repository's root:
 #   docker build -f docker/Dockerfile -t armloop .
 # FROM debian:bookworm resolves to Debian's registry image, or to a local one imported from
 # debootstrap where no registry is reachable (tests/containers/).
@@ -12,6 +12,7 @@ RUN apt-get update -qq \
  && apt-get install -y -qq --no-install-recommends \
       cmake g++ make libfastrtps-dev libfastcdr-dev fastddsgen libeigen3-dev libprotobuf-dev \
       protobuf-compiler libspdlog-dev libcli11-dev libssl-dev libbenchmark-dev liborocos-kdl-dev \
+      fastdds-tools \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 # What the build needs, piece by piece: a change to docs/, tests/ or scripts/ keeps the cache.
@@ -31,6 +32,7 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DARMLOOP_BUILD_TESTS=OFF \
  && cp /build/supervisor/armloop /build/supervisor/armloop-supervisor \
       /build/plant_service/armloop-plant /build/controller_service/armloop-controller \
       /build/supervisor/armloop-fault-injector /opt/armloop/bin/ \
+ && cp /usr/bin/fast-discovery-server /opt/armloop/bin/ \
  && cp -r config/dds /opt/armloop/share/armloop/dds \
  && cp -r supervisor/scenarios /opt/armloop/share/armloop/scenarios \
  && cp supervisor/plot_run.py supervisor/compare_runs.py /opt/armloop/share/armloop/

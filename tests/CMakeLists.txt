@@ -168,3 +168,4 @@ set_tests_properties(distributed_freerun distributed_missing_controller
 set_tests_properties(distributed_sigint PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)
 add_subdirectory(hosts)
 add_subdirectory(bench)
+add_subdirectory(containers)
