@@ -159,7 +159,7 @@ if ! ctr image inspect debian:bookworm > /dev/null 2>&1; then
     rm -rf "$tmp/rootfs"
     log "debootstrap of the base in ${SECONDS} s"
   fi
-  ctr import "$base" debian:bookworm > /dev/null || fail "import of the base image"
+  ctr import "$base" debian:bookworm > "$tmp/import.log" 2>&1 || fail "import of the base image"
   log "base image debian:bookworm imported"
 fi
 
