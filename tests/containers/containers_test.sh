@@ -13,6 +13,8 @@
 #              segments: docker/compose.segments.yaml on top: each controller on its own segment
 #                      with the plant and the supervisor, so the controllers cannot reach each
 #                      other at all
+#              host-network: docker/compose.host-network.yaml on top: the containers on the host's
+#                      network, as for a bench spread over machines
 #              discovery: the compose profile "discovery": discovery through a Fast DDS discovery
 #                      server container instead of multicast; then the stack without the server,
 #                      which must not meet (so the first run did not discover by multicast)
@@ -29,8 +31,8 @@ domain=$4
 variant=${5:-one-network}
 [[ $(id -u) -eq 0 ]] || { echo "containers: needs root: skipped"; exit 77; }
 case $engine in docker | podman) ;; *) echo "containers: engine docker or podman" >&2; exit 2 ;; esac
-case $variant in one-network | segments | discovery) ;; *)
-  echo "containers: variant one-network, segments or discovery" >&2; exit 2 ;;
+case $variant in one-network | segments | host-network | discovery) ;; *)
+  echo "containers: variant one-network, segments, host-network or discovery" >&2; exit 2 ;;
 esac
 tmp=$(mktemp -d)
 cache=/var/cache/armloop-containers
@@ -51,6 +53,7 @@ fail() {
 
 compose_files=(-f "$src/docker/compose.yaml")
 [[ $variant == segments ]] && compose_files+=(-f "$src/docker/compose.segments.yaml")
+[[ $variant == host-network ]] && compose_files+=(-f "$src/docker/compose.host-network.yaml")
 compose_env=(ARMLOOP_RUNS="$tmp/runs" ARMLOOP_UID="$(id -u)" ARMLOOP_DOMAIN="$domain")
 [[ $variant == discovery ]] && compose_env+=(COMPOSE_PROFILES=discovery \
   ROS_DISCOVERY_SERVER=discovery-server:11811)
@@ -198,6 +201,13 @@ case $variant in
       [[ $nets == "${project}_joint-$c " ]] || fail "controller-$c on networks '$nets'"
     done
     log "controller-1 and controller-2 each on its own segment only"
+    ;;
+  host-network)
+    for c in plant controller-1; do
+      mode=$(ctr inspect "$(compose ps -q $c)" --format '{{.HostConfig.NetworkMode}}')
+      [[ $mode == host ]] || fail "$c: network mode '$mode'"
+    done
+    log "the containers ran on the host's network"
     ;;
   discovery)
     # The same stack pointed at a name that resolves but runs no server (the plant): nobody may
