@@ -15,11 +15,11 @@ RUN apt-get update -qq \
       fastdds-tools \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
-# What the build needs, piece by piece: a change to docs/, tests/ or scripts/ keeps the cache.
+# What the build needs, piece by piece: a change to docs/, tests/, scripts/ or config/ keeps the
+# compiled layers.
 COPY CMakeLists.txt CMakePresets.json ./
 COPY cmake cmake
 COPY common common
-COPY config config
 COPY idl idl
 COPY plant_service plant_service
 COPY controller_service controller_service
@@ -33,7 +33,6 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DARMLOOP_BUILD_TESTS=OFF \
       /build/plant_service/armloop-plant /build/controller_service/armloop-controller \
       /build/supervisor/armloop-fault-injector /opt/armloop/bin/ \
  && cp /usr/bin/fast-discovery-server /opt/armloop/bin/ \
- && cp -r config/dds /opt/armloop/share/armloop/dds \
  && cp -r supervisor/scenarios /opt/armloop/share/armloop/scenarios \
  && cp supervisor/plot_run.py supervisor/compare_runs.py /opt/armloop/share/armloop/
 
@@ -47,6 +46,8 @@ RUN apt-get update -qq \
  && useradd --create-home --uid 1000 armloop \
  && mkdir -p /runs && chown armloop /runs
 COPY --from=build /opt/armloop /opt/armloop
+# The DDS profiles last: a change to them rebuilds nothing.
+COPY config/dds /opt/armloop/share/armloop/dds
 ENV PATH=/opt/armloop/bin:$PATH
 USER armloop
 WORKDIR /home/armloop

@@ -15,6 +15,16 @@
       <rtps>
         <userTransports><transport_id>armloop_udp</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <!-- Up to 32 addresses kept per remote participant and endpoint (Fast DDS keeps 4): a
+             plant or supervisor host on more networks than that (one segment per joint,
+             container bridges) announces them all, and a peer that kept only the first 4 could
+             not reach it on the others (docs/multi-host.md). -->
+        <allocation>
+          <remote_locators>
+            <max_unicast_locators>32</max_unicast_locators>
+            <max_multicast_locators>4</max_multicast_locators>
+          </remote_locators>
+        </allocation>
         <builtin>
           <discovery_config>
             <leaseDuration><sec>3</sec></leaseDuration>

@@ -13,6 +13,8 @@
 #              segments: docker/compose.segments.yaml on top: each controller on its own segment
 #                      with the plant and the supervisor, so the controllers cannot reach each
 #                      other at all
+#              arm6: a 6-joint arm (scenario arm6-payload-fixed_pid), six controllers from
+#                      docker/compose-joints 6 --segments, each on its own segment
 #              host-network: docker/compose.host-network.yaml on top: the containers on the host's
 #                      network, as for a bench spread over machines
 #              discovery: the compose profile "discovery": discovery through a Fast DDS discovery
@@ -31,8 +33,8 @@ domain=$4
 variant=${5:-one-network}
 [[ $(id -u) -eq 0 ]] || { echo "containers: needs root: skipped"; exit 77; }
 case $engine in docker | podman) ;; *) echo "containers: engine docker or podman" >&2; exit 2 ;; esac
-case $variant in one-network | segments | host-network | discovery) ;; *)
-  echo "containers: variant one-network, segments, host-network or discovery" >&2; exit 2 ;;
+case $variant in one-network | segments | arm6 | host-network | discovery) ;; *)
+  echo "containers: variant one-network, segments, arm6, host-network or discovery" >&2; exit 2 ;;
 esac
 tmp=$(mktemp -d)
 cache=/var/cache/armloop-containers
@@ -51,10 +53,19 @@ fail() {
   exit 1
 }
 
+scenario=payload
+joints=2
 compose_files=(-f "$src/docker/compose.yaml")
-[[ $variant == segments ]] && compose_files+=(-f "$src/docker/compose.segments.yaml")
+[[ $variant == segments || $variant == arm6 ]] && compose_files+=(-f "$src/docker/compose.segments.yaml")
+if [[ $variant == arm6 ]]; then
+  scenario=arm6-payload-fixed_pid
+  joints=6
+  "$src/docker/compose-joints" 6 --segments --out "$tmp/compose.6-joints.yaml"
+  compose_files+=(-f "$tmp/compose.6-joints.yaml")
+fi
 [[ $variant == host-network ]] && compose_files+=(-f "$src/docker/compose.host-network.yaml")
-compose_env=(ARMLOOP_RUNS="$tmp/runs" ARMLOOP_UID="$(id -u)" ARMLOOP_DOMAIN="$domain")
+compose_env=(ARMLOOP_RUNS="$tmp/runs" ARMLOOP_UID="$(id -u)" ARMLOOP_DOMAIN="$domain"
+  ARMLOOP_SCENARIO="$scenario")
 [[ $variant == discovery ]] && compose_env+=(COMPOSE_PROFILES=discovery \
   ROS_DISCOVERY_SERVER=discovery-server:11811)
 
@@ -178,7 +189,7 @@ rc=0
 compose up --no-build --exit-code-from supervisor > "$tmp/compose.log" 2>&1 || rc=$?
 [[ $rc -eq 0 ]] || fail "the stack's supervisor exited $rc"
 log "stack up to the supervisor's exit in ${SECONDS} s"
-run="$tmp/runs/payload"
+run="$tmp/runs/$scenario"
 [[ -f $run/summary.json ]] || fail "no summary.json on the host"
 python3 - "$run/summary.json" << 'EOF' || fail "summary.json: not a complete run"
 import json, sys
@@ -187,20 +198,20 @@ assert d["complete"] is True, "incomplete"
 assert d["steps_recorded"] == d["steps_expected"], (d["steps_recorded"], d["steps_expected"])
 EOF
 "$build/supervisor/armloop" run --mode inprocess --no-sensitivity-probe \
-  "$src/supervisor/scenarios/payload.textproto" --out "$tmp/inprocess" --no-figures > /dev/null
+  "$src/supervisor/scenarios/$scenario.textproto" --out "$tmp/inprocess" --no-figures > /dev/null
 cmp -s "$run/record.csv" "$tmp/inprocess/record.csv" \
   || fail "the containers' record differs from the in-process one"
 log "record.csv identical to the in-process run ($(wc -l < "$run/record.csv") lines)"
 
 case $variant in
-  segments)
+  segments | arm6)
     # Each controller's container has one interface, on its own segment.
-    for c in 1 2; do
+    for ((c = 1; c <= joints; ++c)); do
       nets=$(ctr inspect "$(compose ps -q controller-$c)" \
         --format '{{range $k, $v := .NetworkSettings.Networks}}{{$k}} {{end}}')
       [[ $nets == "${project}_joint-$c " ]] || fail "controller-$c on networks '$nets'"
     done
-    log "controller-1 and controller-2 each on its own segment only"
+    log "controller-1 .. controller-$joints each on its own segment only"
     ;;
   host-network)
     for c in plant controller-1; do
@@ -214,7 +225,7 @@ case $variant in
     # find anybody, which shows the run above found its peers through the server, not multicast.
     compose down > /dev/null 2>&1
     compose_env=(ARMLOOP_RUNS="$tmp/runs-no-server" ARMLOOP_UID="$(id -u)" ARMLOOP_DOMAIN="$domain"
-      ROS_DISCOVERY_SERVER=plant:11811)
+      ARMLOOP_SCENARIO="$scenario" ROS_DISCOVERY_SERVER=plant:11811)
     mkdir -p "$tmp/runs-no-server"
     rc=0
     compose up --no-build --exit-code-from supervisor > "$tmp/compose-no-server.log" 2>&1 || rc=$?
@@ -223,7 +234,7 @@ case $variant in
     grep -qE "not ready within .* s: plant \(never seen\)|no scenario on armloop/scenario" \
       "$tmp/compose-no-server.log" \
       || fail "without the server: not the expected failure (compose-no-server.log)"
-    [[ ! -f $tmp/runs-no-server/payload/record.csv ]] || fail "without the server: a record"
+    [[ ! -f $tmp/runs-no-server/$scenario/record.csv ]] || fail "without the server: a record"
     log "without the server (ROS_DISCOVERY_SERVER=plant:11811) nobody met: discovery was the server's"
     ;;
 esac
