@@ -3,7 +3,8 @@
 # segment (2 joints, and 6 from docker/compose-joints), on the host's network, and with a
 # discovery server; then podman with podman-compose.
 # Needs root (CI has it); skipped (exit 77) otherwise. Serial and apart from the other suites
-# (scripts/test runs the label on its own): the image build takes both cores. DDS domains 40-45
+# (scripts/test runs the label last, on its own): the image build takes both cores, and the engines
+# change the host. DDS domains 40-45
 # (44 on the host's network).
 set(containers_test bash ${CMAKE_CURRENT_SOURCE_DIR}/containers_test.sh)
 add_test(NAME containers_docker
