@@ -38,6 +38,12 @@ int main(int argc, char** argv) {
                  "The joint field to write (default: --joint); another joint's is a second "
                  "writer's command to the plant")
       ->check(CLI::Range(1, 16));
+  double rate_hz = 0;
+  app.add_option("--rate-hz", rate_hz,
+                 "Samples per second, evenly spaced (0: as fast as the writer takes them; a "
+                 "flood overflows the receivers' buffers and stalls the loop, docs/faults.md)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
   return cli::run_service("armloop-fault-injector", [&] {
@@ -77,7 +83,13 @@ int main(int argc, char** argv) {
     long sent[8] = {};
     msg::JointCommand c;
     c.controller_run_id(0xbad);
+    const auto start = std::chrono::steady_clock::now();
     for (long i = 0; i < count && !stop_requested(); ++i) {
+      if (rate_hz > 0) {
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(static_cast<double>(i) / rate_hz)));
+      }
       while (armloop::dds::take_valid(state_r, st)) {
         if (st.run_id() == sc.run_id()) k = st.step();
       }

@@ -190,7 +190,13 @@ case $case_name in
       > "$tmp/run.out" 2>&1 &
     launcher=$!
     started+=("$launcher")
-    "$injector" --domain "$domain" --count 10000 --joint 2 > "$tmp/sent.json" || fail "injector failed"
+    # 4000 bad samples/s, twice the rate of the real commands of a lockstep run here: an unpaced
+    # flood overflowed the receivers' buffers (Fast DDS rejected samples, writers blocked 2 s,
+    # the record missed a sample: 2 runs in 4; docs/faults.md). That is a denial of service,
+    # which only access control prevents (the secure profile, tests/hosts); this case is about
+    # every bad sample being refused and counted.
+    "$injector" --domain "$domain" --count 10000 --joint 2 --rate-hz 4000 > "$tmp/sent.json" \
+      || fail "injector failed"
     wait "$launcher" || fail "the attacked run failed"
     # 0 applied: the record is the in-process one, byte for byte.
     same_record "$tmp/ref" "$tmp/run"
