@@ -191,12 +191,18 @@ compose up --no-build --exit-code-from supervisor > "$tmp/compose.log" 2>&1 || r
 log "stack up to the supervisor's exit in ${SECONDS} s"
 run="$tmp/runs/$scenario"
 [[ -f $run/summary.json ]] || fail "no summary.json on the host"
-python3 - "$run/summary.json" << 'EOF' || fail "summary.json: not a complete run"
+timing=$(
+  python3 - "$run/summary.json" << 'EOF'
 import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["complete"] is True, "incomplete"
 assert d["steps_recorded"] == d["steps_expected"], (d["steps_recorded"], d["steps_expected"])
+t = d["timing"]
+print("first step %.2f s after the supervisor started, %.0f steps/s"
+      % (t.get("first_step_s", float("nan")), t["steps_per_second"]))
 EOF
+) || fail "summary.json: not a complete run"
+log "summary complete: $timing"
 "$build/supervisor/armloop" run --mode inprocess --no-sensitivity-probe \
   "$src/supervisor/scenarios/$scenario.textproto" --out "$tmp/inprocess" --no-figures > /dev/null
 cmp -s "$run/record.csv" "$tmp/inprocess/record.csv" \

@@ -75,7 +75,13 @@ print('name: "kill-freerun-%d"' % run)
 print('duration_s: %.1f' % (0.5 + 2.0 * kills + 1.0))
 print('reference { paper_eq23 {} }')
 print('events { t_s: 2.0 payload { mass_kg: 8 } }')
-print('controller { joint: 0 neuro_pid { variant: "normalized" initial_gains { omega_rad_s: 10 } } }')
+# The initial bandwidth the loop rate can hold: at dt = 10 ms, 10 rad/s was marginal (in-process
+# 0.29 rad max error with the torque at its limit) and a joint held 0.5 s made the arm spin
+# (57 rad; under ASan the record went non-finite); 5 rad/s stays within 0.2 rad through the same
+# losses (docs/faults.md).
+omega = 10 if dt <= 0.002 else 5
+print('controller { joint: 0 neuro_pid { variant: "normalized" initial_gains { omega_rad_s: %g } } }'
+      % omega)
 print('seed: %d' % run)
 print('arm { dt: %g }' % dt)
 print('torque_limit: %d' % limit)
