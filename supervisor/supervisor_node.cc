@@ -45,11 +45,22 @@ struct PeerStatus {
   bool vanished = false;  // its writer lost liveliness (the process is gone)
 };
 
-// What arrived for one step.
+// What arrived for one step, as far as the record needs it: PlantState is 750 bytes for any n
+// (16 joints' arrays), which made the recorder the largest process (41 MB for a 20 s run;
+// docs/performance.md). The joints' values live in JointSample, n per step.
 struct StepSamples {
   bool has_state = false;
-  msg::PlantState state;
-  std::uint32_t command_mask = 0, diag_mask = 0;
+  double payload_mass = 0;                          // PlantState.payload_mass [kg]
+  std::uint32_t safe_hold_mask = 0, lost_mask = 0;  // PlantState's, as of state k
+  std::uint32_t command_mask = 0, diag_mask = 0;    // bit j: joint j+1's sample arrived
+};
+
+// Joint i's share of PlantState k.
+struct JointSample {
+  double q = 0, qdot = 0;               // measured [rad], [rad/s]
+  double q_true = 0, qdot_true = 0;     // true [rad], [rad/s]
+  double torque_prev = 0;               // applied over [t_k-1, t_k) [N*m]
+  std::uint32_t last_command_step = 0;  // the step of the joint's newest applied command
 };
 
 class SupervisorRun {
@@ -88,7 +99,8 @@ class SupervisorRun {
                               dds::loop_reader_qos(true));
     // Every step's samples, allocated once: state 0..N (N carries the last torque).
     steps_.resize(cfg_.steps + 1);
-    commands_.resize(cfg_.steps * static_cast<std::size_t>(n_));
+    joint_samples_.resize((cfg_.steps + 1) * static_cast<std::size_t>(n_));
+    command_torques_.resize(cfg_.steps * static_cast<std::size_t>(n_));
     diags_.resize(cfg_.steps * static_cast<std::size_t>(n_));
   }
 
@@ -246,8 +258,16 @@ class SupervisorRun {
       any = true;
       if (state_.run_id() != run_id_ || state_.step() > cfg_.steps) continue;
       StepSamples& s = steps_[state_.step()];
-      s.state = state_;
       s.has_state = true;
+      s.payload_mass = state_.payload_mass();
+      s.safe_hold_mask = state_.safe_hold_mask();
+      s.lost_mask = state_.lost_mask();
+      for (int j = 0; j < n_; ++j) {
+        const auto u = static_cast<std::size_t>(j);
+        joint_samples_[state_.step() * static_cast<std::size_t>(n_) + u] = {
+            state_.q()[u],         state_.qdot()[u],        state_.q_true()[u],
+            state_.qdot_true()[u], state_.torque_prev()[u], state_.last_command_step()[u]};
+      }
       for (int j = 0; j < n_; ++j) {  // as the plant does: a lost joint's next writer may own it
         if (state_.lost_mask() & (1u << j)) gate_.release(j + 1);
       }
@@ -265,7 +285,8 @@ class SupervisorRun {
                       cfg_.steps) != plant::Rejection::kNone) {
         continue;
       }
-      commands_[c.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] = c;
+      command_torques_[c.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] =
+          c.torque();
       steps_[c.step()].command_mask |= 1u << j;
     }
     msg::ControllerDiagnostics d;
@@ -310,7 +331,7 @@ class SupervisorRun {
         known = false;
         continue;
       }
-      held |= steps_[s].state.safe_hold_mask();
+      held |= steps_[s].safe_hold_mask;
     }
     return held;
   }
@@ -452,7 +473,7 @@ class SupervisorRun {
       if (!step_complete(k)) ++rec.samples_lost;
       if (!s.has_state) continue;  // nothing to show for this step
       sample_reference(cfg_, k, arm, q_d_next);
-      rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.state.payload_mass()});
+      rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.payload_mass});
       const StepSamples& next = steps_[k + 1];
       for (int i = 0; i < n_; ++i) {
         const std::size_t at = k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i);
@@ -473,12 +494,13 @@ class SupervisorRun {
         // The torque the plant applied (state k+1 reports it); else the command, limited.
         double applied = controller::kNoValue;
         if (next.has_state) {
-          applied = next.state.torque_prev()[u];
+          applied = joint_samples_[at + static_cast<std::size_t>(n_)].torque_prev;
         } else if (s.command_mask & (1u << i)) {
-          applied = applied_torque(cfg_, commands_[at].torque());
+          applied = applied_torque(cfg_, command_torques_[at]);
         }
-        rec.joints.push_back(joint_row(s.state.q_true()[u], s.state.qdot_true()[u], s.state.q()[u],
-                                       s.state.qdot()[u], arm.q_d[i], applied, out));
+        const JointSample& js = joint_samples_[at];
+        rec.joints.push_back(
+            joint_row(js.q_true, js.qdot_true, js.q, js.qdot, arm.q_d[i], applied, out));
       }
     }
     return rec;
@@ -490,24 +512,27 @@ class SupervisorRun {
     std::uint32_t hold = 0, lost = 0;
     for (std::uint64_t k = 1; k <= cfg_.steps; ++k) {
       if (!steps_[k].has_state) continue;
-      const msg::PlantState& st = steps_[k].state;
+      const StepSamples& st = steps_[k];
       for (int j = 0; j < n_; ++j) {
         const std::uint32_t bit = 1u << j;
         const bool was_lost = lost & bit, was_held = hold & bit;
-        const bool is_lost = st.lost_mask() & bit, is_held = st.safe_hold_mask() & bit;
+        const bool is_lost = st.lost_mask & bit, is_held = st.safe_hold_mask & bit;
         const double t = static_cast<double>(k - 1) * cfg_.dt();
         if (is_lost && !was_lost) {
           rec.events.push_back(
               {k - 1, t, kJointLostEvent,
-               static_cast<double>(st.last_command_step()[static_cast<std::size_t>(j)]), j + 1});
+               static_cast<double>(
+                   joint_samples_[k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)]
+                       .last_command_step),
+               j + 1});
         } else if (is_held && !is_lost && (was_lost || !was_held)) {
           rec.events.push_back({k - 1, t, kHandoverEvent, 0.0, j + 1});
         } else if (!is_held && was_held) {
           rec.events.push_back({k - 1, t, kJointLiveEvent, 0.0, j + 1});
         }
       }
-      hold = st.safe_hold_mask();
-      lost = st.lost_mask();
+      hold = st.safe_hold_mask;
+      lost = st.lost_mask;
     }
     std::stable_sort(rec.events.begin(), rec.events.end(),
                      [](const EventRow& a, const EventRow& b) { return a.step < b.step; });
@@ -548,6 +573,7 @@ class SupervisorRun {
   int write(double wall, const std::string& failure) {
     const std::string dir = o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir;
     const RunRecord rec = build_record();
+    release_samples();  // the record has them now: the run directory's writers need room
     const RunMetrics metrics = compute_metrics(cfg_, rec);
     const RunTiming t = timing(wall);
     try {
@@ -603,6 +629,13 @@ class SupervisorRun {
     return 0;
   }
 
+  void release_samples() {
+    std::vector<StepSamples>().swap(steps_);
+    std::vector<JointSample>().swap(joint_samples_);
+    std::vector<double>().swap(command_torques_);
+    std::vector<msg::ControllerDiagnostics>().swap(diags_);
+  }
+
   int finish_failed(const std::string& why) {
     std::fprintf(stderr, "armloop-supervisor: %s\n", why.c_str());
     status_.publish(msg::PARTICIPANT_FAILED, run_id_, 0, why);
@@ -636,9 +669,10 @@ class SupervisorRun {
   plant::CommandGate gate_{n_, 0, cfg_.torque_limit, true};  // run id set in the constructor
   std::unique_ptr<dds::StatusWatch> status_watch_;
   std::map<std::string, PeerStatus> peers_;
-  std::vector<StepSamples> steps_;
-  std::vector<msg::JointCommand> commands_;
-  std::vector<msg::ControllerDiagnostics> diags_;
+  std::vector<StepSamples> steps_;                 // 0..N
+  std::vector<JointSample> joint_samples_;         // (N + 1) x n, step-major
+  std::vector<double> command_torques_;            // N x n: the commanded torque [N*m]
+  std::vector<msg::ControllerDiagnostics> diags_;  // N x n
   std::vector<EventRow> events_;
   std::map<int, std::string> checkpoints_;
   std::optional<msg::LoopStatistics> run_stats_;
