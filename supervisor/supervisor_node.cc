@@ -264,11 +264,10 @@ class SupervisorRun {
       s.lost_mask = state_.lost_mask();
       for (int j = 0; j < n_; ++j) {
         const auto u = static_cast<std::size_t>(j);
-        joint_samples_[state_.step() * static_cast<std::size_t>(n_) + u] = {
+        joint_samples_[slot(state_.step(), j)] = {
             state_.q()[u],         state_.qdot()[u],        state_.q_true()[u],
             state_.qdot_true()[u], state_.torque_prev()[u], state_.last_command_step()[u]};
-      }
-      for (int j = 0; j < n_; ++j) {  // as the plant does: a lost joint's next writer may own it
+        // As the plant does: a lost joint's next writer may own it.
         if (state_.lost_mask() & (1u << j)) gate_.release(j + 1);
       }
     }
@@ -285,8 +284,7 @@ class SupervisorRun {
                       cfg_.steps) != plant::Rejection::kNone) {
         continue;
       }
-      command_torques_[c.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] =
-          c.torque();
+      command_torques_[slot(c.step(), j)] = c.torque();
       steps_[c.step()].command_mask |= 1u << j;
     }
     msg::ControllerDiagnostics d;
@@ -294,7 +292,7 @@ class SupervisorRun {
       any = true;
       const int j = d.joint() - 1;
       if (d.run_id() != run_id_ || d.step() >= cfg_.steps || j < 0 || j >= n_) continue;
-      diags_[d.step() * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)] = d;
+      diags_[slot(d.step(), j)] = d;
       steps_[d.step()].diag_mask |= 1u << j;
     }
     msg::LoopStatistics st;
@@ -465,8 +463,6 @@ class SupervisorRun {
     }
     controller::ArmSignals arm;
     JointVector q_d_next;
-    const std::uint32_t all = (1u << n_) - 1u;
-    (void)all;
     add_fault_events(rec);
     for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
       const StepSamples& s = steps_[k];
@@ -476,7 +472,7 @@ class SupervisorRun {
       rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.payload_mass});
       const StepSamples& next = steps_[k + 1];
       for (int i = 0; i < n_; ++i) {
-        const std::size_t at = k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(i);
+        const std::size_t at = slot(k, i);
         const auto u = static_cast<std::size_t>(i);
         controller::JointOutput out;
         if (s.diag_mask & (1u << i)) {
@@ -519,12 +515,9 @@ class SupervisorRun {
         const bool is_lost = st.lost_mask & bit, is_held = st.safe_hold_mask & bit;
         const double t = static_cast<double>(k - 1) * cfg_.dt();
         if (is_lost && !was_lost) {
-          rec.events.push_back(
-              {k - 1, t, kJointLostEvent,
-               static_cast<double>(
-                   joint_samples_[k * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)]
-                       .last_command_step),
-               j + 1});
+          rec.events.push_back({k - 1, t, kJointLostEvent,
+                                static_cast<double>(joint_samples_[slot(k, j)].last_command_step),
+                                j + 1});
         } else if (is_held && !is_lost && (was_lost || !was_held)) {
           rec.events.push_back({k - 1, t, kHandoverEvent, 0.0, j + 1});
         } else if (!is_held && was_held) {
@@ -627,6 +620,11 @@ class SupervisorRun {
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
     status_.flush();
     return 0;
+  }
+
+  // Index of joint j (0-based) at step k in the step-major per-joint arrays.
+  std::size_t slot(std::uint64_t k, int j) const {
+    return static_cast<std::size_t>(k) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j);
   }
 
   void release_samples() {
