@@ -18,6 +18,7 @@
 // timed; a stalled step is sent again after 100 ms, see PlantLoop::wait); the controllers exit when
 // the plant's states stop (its last sample has step = UINT32_MAX).
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -173,7 +174,37 @@ class ControllerListener : public fdds::DataReaderListener {
   ddsfloor::Command command_;
 };
 
-int run_controller(int domain, const std::string& transport, int joint, int timeout_s) {
+// The other pattern, for comparison (--pattern waitset): the main thread waits on the reader's
+// data-available condition, takes and answers; Fast DDS's receive thread wakes it per sample.
+bool controller_waitset_loop(fdds::DataReader* reader, fdds::DataWriter* writer, int joint,
+                             int timeout_s) {
+  fdds::WaitSet waitset;
+  fdds::StatusCondition& c = reader->get_statuscondition();
+  c.set_enabled_statuses(fdds::StatusMask::data_available());
+  waitset.attach_condition(c);
+  fdds::ConditionSeq active;
+  ddsfloor::State state;
+  ddsfloor::Command command;
+  command.joint(static_cast<std::uint16_t>(joint));
+  command.controller_run_id(0x5eedULL);
+  fdds::SampleInfo info;
+  const auto end = Clock::now() + std::chrono::seconds(timeout_s);
+  while (Clock::now() < end) {
+    waitset.wait(active, eprosima::fastrtps::Duration_t(0, 10000000));
+    while (reader->take_next_sample(&state, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (state.step() == kLastStep) return true;
+      command.run_id(state.run_id());
+      command.step(state.step());
+      command.torque(-2.0 * state.q() - 0.5 * state.qdot());
+      writer->write(&command);
+    }
+  }
+  return false;
+}
+
+int run_controller(int domain, const std::string& transport, int joint, int timeout_s,
+                   bool waitset) {
   const bool udp = transport == "udp";
   const auto [p, state_topic, command_topic] =
       make_floor_participant(domain, transport, "floor-controller-" + std::to_string(joint));
@@ -188,16 +219,64 @@ int run_controller(int domain, const std::string& transport, int joint, int time
     return 1;
   }
   ControllerListener listener(writer, joint);
-  auto* reader = sub->create_datareader(state_topic, reader_qos(udp), &listener);
+  auto* reader =
+      sub->create_datareader(state_topic, reader_qos(udp), waitset ? nullptr : &listener);
   if (reader == nullptr) throw std::runtime_error("cannot create the state reader");
-  const auto end = Clock::now() + std::chrono::seconds(timeout_s);
-  while (!listener.done_ && Clock::now() < end) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  bool done = false;
+  if (waitset) {
+    done = controller_waitset_loop(reader, writer, joint, timeout_s);
+  } else {
+    const auto end = Clock::now() + std::chrono::seconds(timeout_s);
+    while (!listener.done_ && Clock::now() < end) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    done = listener.done_;
+    reader->set_listener(nullptr);
   }
-  reader->set_listener(nullptr);
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
-  return listener.done_ ? 0 : 1;
+  return done ? 0 : 1;
+}
+
+// --- recorder (--role recorder): armloop's supervisor traffic, for comparison -----------------
+
+// Reads every joint's states and commands (all partitions), draining every 10 ms as armloop's
+// supervisor does, and exits on the plant's last states. It adds to the exchange what recording
+// every step costs the loop: a fourth process whose receive thread wakes for the samples.
+int run_recorder(int domain, const std::string& transport, int joints, int timeout_s) {
+  const bool udp = transport == "udp";
+  const auto [p, state_topic, command_topic] =
+      make_floor_participant(domain, transport, "floor-recorder");
+  auto* sub = p->create_subscriber(in_partition<fdds::SubscriberQos>("joint-*"));
+  fdds::DataReaderQos q = reader_qos(udp);
+  q.resource_limits().max_instances = 16;
+  q.resource_limits().max_samples_per_instance = 4000;
+  q.resource_limits().max_samples = 16 * 4000;
+  auto* states = sub->create_datareader(state_topic, q);
+  auto* commands = sub->create_datareader(command_topic, q);
+  if (states == nullptr || commands == nullptr) {
+    throw std::runtime_error("cannot create the recorder's readers");
+  }
+  ddsfloor::State state;
+  ddsfloor::Command command;
+  fdds::SampleInfo info;
+  int finished = 0;
+  std::uint64_t taken = 0;
+  const auto end = Clock::now() + std::chrono::seconds(timeout_s);
+  while (finished < joints && Clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    while (states->take_next_sample(&state, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      ++taken;
+      if (state.step() == kLastStep) ++finished;
+    }
+    while (commands->take_next_sample(&command, &info) == ReturnCode::RETCODE_OK) ++taken;
+  }
+  p->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
+  std::fprintf(stderr, "armloop-bench-dds-floor: recorder took %llu samples\n",
+               static_cast<unsigned long long>(taken));
+  return finished == joints ? 0 : 1;
 }
 
 // --- plant ------------------------------------------------------------------------------------
@@ -211,7 +290,36 @@ class PlantLoop : public fdds::DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex_);
     publish(0, all_);
   }
-  void on_data_available(fdds::DataReader* reader) override {
+  void on_data_available(fdds::DataReader* reader) override { take(reader); }
+  // The waitset pattern (--pattern waitset): this thread waits for commands and steps.
+  bool run_waitset(const std::vector<fdds::DataReader*>& readers, std::chrono::seconds limit) {
+    const auto end = Clock::now() + limit;
+    fdds::WaitSet waitset;
+    for (fdds::DataReader* r : readers) {
+      fdds::StatusCondition& c = r->get_statuscondition();
+      c.set_enabled_statuses(fdds::StatusMask::data_available());
+      waitset.attach_condition(c);
+    }
+    fdds::ConditionSeq active;
+    auto last_progress = Clock::now();
+    std::uint32_t last_k = k_;
+    while (!finished_) {
+      if (Clock::now() >= end) return false;
+      waitset.wait(active, eprosima::fastrtps::Duration_t(0, 10000000));
+      for (fdds::DataReader* r : readers) take(r);
+      if (k_ != last_k) {
+        last_k = k_;
+        last_progress = Clock::now();
+      } else if (Clock::now() - last_progress > std::chrono::milliseconds(100)) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++resends_;  // as in wait()
+        publish(k_, ~answered_ & all_);
+        last_progress = Clock::now();
+      }
+    }
+    return true;
+  }
+  void take(fdds::DataReader* reader) {
     fdds::SampleInfo info;
     ddsfloor::Command command;  // on the stack: each reader's listener may run in its own thread
     while (reader->take_next_sample(&command, &info) == ReturnCode::RETCODE_OK) {
@@ -291,7 +399,7 @@ class PlantLoop : public fdds::DataReaderListener {
 };
 
 int run_plant(int domain, const std::string& transport, int joints, std::uint32_t steps,
-              int timeout_s) {
+              int timeout_s, bool waitset, bool recorder) {
   const bool udp = transport == "udp";
   const auto [p, state_topic, command_topic] =
       make_floor_participant(domain, transport, "floor-plant");
@@ -305,11 +413,12 @@ int run_plant(int domain, const std::string& transport, int joints, std::uint32_
   std::vector<fdds::DataReader*> readers;
   for (int j = 1; j <= joints; ++j) {
     auto* sub = p->create_subscriber(in_partition<fdds::SubscriberQos>(partition(j)));
-    readers.push_back(sub->create_datareader(command_topic, reader_qos(udp), &loop));
+    readers.push_back(
+        sub->create_datareader(command_topic, reader_qos(udp), waitset ? nullptr : &loop));
     if (readers.back() == nullptr) throw std::runtime_error("cannot create a command reader");
   }
   for (auto* w : writers) {
-    if (!wait_matched(w, 1, std::chrono::seconds(timeout_s))) {
+    if (!wait_matched(w, recorder ? 2 : 1, std::chrono::seconds(timeout_s))) {
       std::fprintf(stderr, "armloop-bench-dds-floor: a controller never matched\n");
       return 1;
     }
@@ -328,7 +437,12 @@ int run_plant(int domain, const std::string& transport, int joints, std::uint32_
     }
   }
   loop.start();
-  const bool ok = loop.wait(std::chrono::seconds(timeout_s));
+  bool ok = true;
+  if (waitset) {
+    ok = loop.run_waitset(readers, std::chrono::seconds(timeout_s));
+  } else {
+    ok = loop.wait(std::chrono::seconds(timeout_s));
+  }
   loop.finish();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let "done" reach them
   for (auto* r : readers) r->set_listener(nullptr);
@@ -337,10 +451,10 @@ int run_plant(int domain, const std::string& transport, int joints, std::uint32_
                  steps);
   } else {
     std::printf(
-        "{\"transport\": \"%s\", \"joints\": %d, \"steps\": %u, \"seconds\": %.4f, "
-        "\"steps_per_s\": %.1f, \"resends\": %u}\n",
-        transport.c_str(), joints, steps, loop.seconds(),
-        static_cast<double>(steps - 1) / loop.seconds(), loop.resends());
+        "{\"transport\": \"%s\", \"pattern\": \"%s\", \"recorder\": %s, \"joints\": %d, "
+        "\"steps\": %u, \"seconds\": %.4f, \"steps_per_s\": %.1f, \"resends\": %u}\n",
+        transport.c_str(), waitset ? "waitset" : "listener", recorder ? "true" : "false", joints,
+        steps, loop.seconds(), static_cast<double>(steps - 1) / loop.seconds(), loop.resends());
   }
   p->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(p);
@@ -351,20 +465,28 @@ int run_plant(int domain, const std::string& transport, int joints, std::uint32_
 
 int main(int argc, char** argv) {
   CLI::App app{"The middleware floor: armloop's lockstep exchange in plain Fast DDS"};
-  std::string role, transport = "default";
+  std::string role, transport = "default", pattern = "listener";
+  bool recorder = false;
   int domain = 0, joint = 1, joints = 2, timeout_s = 60;
   std::uint32_t steps = 20000;
   app.add_option("--role", role, "plant or controller")
       ->required()
-      ->check(CLI::IsMember({"plant", "controller"}));
+      ->check(CLI::IsMember({"plant", "controller", "recorder"}));
   app.add_option("--transport", transport, "default (shared memory + UDPv4) or udp")
       ->check(CLI::IsMember({"default", "udp"}))
       ->capture_default_str();
+  app.add_option("--pattern", pattern,
+                 "listener (step inside the DataReader listener: the floor) or waitset (a thread "
+                 "waits and steps: for comparison)")
+      ->check(CLI::IsMember({"listener", "waitset"}))
+      ->capture_default_str();
+  app.add_flag("--recorder", recorder,
+               "plant: wait for a recorder process (--role recorder) as well, and send to it");
   app.add_option("--domain", domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
   app.add_option("--joint", joint, "controller: its joint")->check(CLI::Range(1, 16));
-  app.add_option("--joints", joints, "plant: how many controllers")
+  app.add_option("--joints", joints, "plant, recorder: how many controllers")
       ->check(CLI::Range(1, 16))
       ->capture_default_str();
   app.add_option("--steps", steps, "plant: lockstep steps to run (steps 1.. are timed)")
@@ -375,8 +497,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
-    return role == "plant" ? run_plant(domain, transport, joints, steps, timeout_s)
-                           : run_controller(domain, transport, joint, timeout_s);
+    const bool waitset = pattern == "waitset";
+    if (role == "recorder") return run_recorder(domain, transport, joints, timeout_s);
+    return role == "plant"
+               ? run_plant(domain, transport, joints, steps, timeout_s, waitset, recorder)
+               : run_controller(domain, transport, joint, timeout_s, waitset);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop-bench-dds-floor: %s\n", e.what());
     return 1;
