@@ -17,7 +17,7 @@ armloop_library(cli SOURCES cli.cc stop_signal.cc HEADERS cli.h stop_signal.h
 # status handshake. Thin: no control logic here.
 armloop_library(dds_runtime
   SOURCES dds_participant.cc dds_topics.cc dds_status.cc
-  HEADERS dds_participant.h dds_topics.h dds_status.h
+  HEADERS dds_participant.h dds_topics.h dds_status.h loop_listener.h
   PUBLIC_DEPS armloop::dds_types common cli
   PRIVATE_DEPS spdlog::spdlog)
 target_compile_definitions(dds_runtime PRIVATE

@@ -6,12 +6,14 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
 #include "common/errors.h"
+#include "common/loop_listener.h"
 #include "common/stop_signal.h"
 #include "controller_service/neuro_pid.h"
 #include "supervisor/controller_setup.h"
@@ -28,11 +30,17 @@ using dds::publication_matches;
 using dds::subscription_matches;
 using dds::to_duration;
 
-class ControllerRun {
+// The decentralized controller answers each state inside its state reader's listener
+// (common/loop_listener.h): Fast DDS's receive thread takes the state and writes the command.
+// The main thread watches the others' status, the stop signal and the idle timeout, under the
+// listener's lock. A centralized controller also needs the PlantState of the same step, which
+// arrives on that same receive thread: it answers on the main thread.
+class ControllerRun : public dds::LoopListener::Target {
  public:
-  ControllerRun(dds::Participant& p, dds::StatusPublisher& status,
+  ControllerRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
                 const supervisor::ReceivedScenario& rs, const ControllerNodeOptions& options)
       : p_(p),
+        listener_(listener),
         status_(status),
         cfg_(rs.cfg),
         run_id_(rs.sample.run_id()),
@@ -112,30 +120,36 @@ class ControllerRun {
     }
     spdlog::debug("{}: matched after {:.3f} s", status_.name(), since_start());
     resume_if_restarted();
-    status_.publish(msg::PARTICIPANT_READY, run_id_);
-    spdlog::info("{}: ready ({})", status_.name(), controller_->name());
-
-    msg::JointState js;
-    auto last_state = std::chrono::steady_clock::now();
-    while (true) {
-      if (stop_requested()) return fail("stopped at step " + std::to_string(steps_));
-      if (!state_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(50)))) {
+    // Listening from before READY: the plant sends this run's states (or, to a controller that
+    // rejoins, sends them again) only once it has seen READY, so none can slip past unheard.
+    last_state_ = std::chrono::steady_clock::now();
+    const bool listening = !centralized_;
+    std::vector<fdds::DataReader*> listened;
+    if (listening) listened.push_back(state_reader_);
+    {
+      const dds::ListeningScope scope(listener_, *this, listened);
+      status_.publish(msg::PARTICIPANT_READY, run_id_);
+      spdlog::info("{}: ready ({})", status_.name(), controller_->name());
+      while (true) {
+        if (listening) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        } else {
+          state_reader_->wait_for_unread_message(to_duration(std::chrono::milliseconds(50)));
+        }
+        const auto lock = listener_.lock();
+        // Never a take on the state reader while listening: Fast DDS calls the listener with
+        // that reader's lock held, and the listener then waits for this one.
+        if (!listening) take_states();
+        if (stop_requested()) return fail("stopped at step " + std::to_string(steps_));
+        // Quiet for a while (every state answered): the plant may be done, or gone.
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_state_ < std::chrono::milliseconds(50)) continue;
         if (plant_finished()) break;
         if (failed_) return 1;
-        if (std::chrono::steady_clock::now() - last_state > options_.idle_timeout) {
+        if (now - last_state_ > options_.idle_timeout) {
           return fail("no state from the plant for " +
                       std::to_string(options_.idle_timeout.count() / 1000) + " s");
         }
-        continue;
-      }
-      while (dds::take_valid(state_reader_, js)) {
-        if (js.run_id() != run_id_ || js.joint() != options_.joint) continue;
-        // A state sent again (the plant re-sends to a rejoining controller) or older than the
-        // resume point: answered already.
-        if (answered_ && js.step() < steps_) continue;
-        last_state = std::chrono::steady_clock::now();
-        if (steps_ == 0) status_.publish(msg::PARTICIPANT_RUNNING, run_id_);  // once
-        answer(js);
       }
     }
     publish_checkpoint(true);
@@ -150,6 +164,21 @@ class ControllerRun {
   }
 
  private:
+  // The listener's call (its lock held): the new states of this joint, answered in order.
+  void on_samples(fdds::DataReader* /*reader*/) override { take_states(); }
+
+  void take_states() {
+    while (dds::take_valid(state_reader_, state_)) {
+      if (state_.run_id() != run_id_ || state_.joint() != options_.joint) continue;
+      // A state sent again (the plant re-sends to a rejoining controller) or older than the
+      // resume point: answered already.
+      if (answered_ && state_.step() < steps_) continue;
+      last_state_ = std::chrono::steady_clock::now();
+      if (steps_ == 0) status_.publish(msg::PARTICIPANT_RUNNING, run_id_);  // once
+      answer(state_);
+    }
+  }
+
   double since_start() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - options_.started)
         .count();
@@ -333,6 +362,7 @@ class ControllerRun {
   }
 
   dds::Participant& p_;
+  dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
   const supervisor::RunConfig& cfg_;
   std::uint64_t run_id_;
@@ -362,12 +392,15 @@ class ControllerRun {
   msg::JointCommand command_;
   msg::ControllerDiagnostics diag_;
   msg::PlantState plant_state_;
+  msg::JointState state_;
+  std::chrono::steady_clock::time_point last_state_;  // the newest state of this joint taken
 };
 
 }  // namespace
 
 int run_controller_node(const ControllerNodeOptions& options) {
   const std::string name = "controller-" + std::to_string(options.joint);
+  dds::LoopListener listener;  // outlives the participant's readers (loop_listener.h)
   dds::Participant participant(options.domain, options.profile, "armloop-" + name);
   dds::StatusPublisher status(participant, name);
   spdlog::debug(
@@ -395,7 +428,7 @@ int run_controller_node(const ControllerNodeOptions& options) {
     return 1;
   }
   try {
-    ControllerRun run(participant, status, received, options);
+    ControllerRun run(participant, listener, status, received, options);
     const int rc = run.run();
     status.flush();
     return rc;

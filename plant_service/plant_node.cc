@@ -1,7 +1,5 @@
 #include "plant_service/plant_node.h"
 
-#include <fastdds/dds/core/condition/WaitSet.hpp>
-
 #include <fastdds/rtps/common/Time_t.h>
 #include <spdlog/spdlog.h>
 
@@ -17,6 +15,7 @@
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
 #include "common/errors.h"
+#include "common/loop_listener.h"
 #include "common/stop_signal.h"
 #include "plant_service/command_gate.h"
 #include "plant_service/loop_statistics.h"
@@ -47,11 +46,18 @@ std::int64_t wall_now_ns() {
 }
 
 // One run of the plant, from the received scenario to the last step.
-class PlantRun {
+//
+// Lockstep steps inside the command readers' listener (common/loop_listener.h): the receive
+// thread that takes the last command of step k advances the arm and publishes state k + 1, so no
+// thread is woken in between. The main thread keeps the clock, under the listener's lock: the
+// soft and loss timeouts, a rejoining controller's resends, the stop signal. Free-run keeps its
+// period on the main thread and takes the commands there.
+class PlantRun : public dds::LoopListener::Target {
  public:
-  PlantRun(dds::Participant& p, dds::StatusPublisher& status,
+  PlantRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
            const supervisor::ReceivedScenario& rs, const PlantNodeOptions& options)
       : p_(p),
+        listener_(listener),
         status_(status),
         cfg_(rs.cfg),
         run_id_(rs.sample.run_id()),
@@ -80,17 +86,13 @@ class PlantRun {
     fdds::DataReaderQos command_qos = dds::loop_reader_qos(true);
     if (freerun_) dds::set_deadline(command_qos, 3 * period());
     // One reader per joint, each in its joint's partition (access control grants controller i
-    // that partition only); one wait set wakes on any of them.
+    // that partition only).
     fdds::Topic* command_topic = p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic);
     command_readers_.reserve(static_cast<std::size_t>(n_));
     for (int i = 0; i < n_; ++i) {
       command_readers_.push_back(
           p_.reader(command_topic, command_qos, dds::joint_partition(i + 1)));
-      fdds::StatusCondition& c = command_readers_.back()->get_statuscondition();
-      c.set_enabled_statuses(fdds::StatusMask::data_available());
-      waitset_.attach_condition(c);
     }
-    active_.reserve(static_cast<std::size_t>(n_));
     event_reader_ = p_.reader(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
                               dds::event_reader_qos());
     stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
@@ -247,98 +249,160 @@ class PlantRun {
     publish_state(k);
   }
 
-  // Takes every command received; accepts those of this run for step `k` (lockstep) or for any
-  // step <= k, newest wins (freerun). Returns the bit mask of joints with a command for step k.
   // Takes every command received and passes each through the gate (command_gate.h): accepted
   // ones set the joint's torque (freerun: the newest wins). Sets the bit of each joint with an
   // accepted command for step k.
   void take_commands(std::uint64_t k, std::uint32_t& have_mask) {
+    for (int channel = 1; channel <= n_; ++channel) take_commands_of(channel, k, have_mask);
+  }
+
+  // The same for the reader of one joint's partition (`channel`, 1-based).
+  void take_commands_of(int channel, std::uint64_t k, std::uint32_t& have_mask) {
     fdds::SampleInfo info;
-    for (int channel = 1; channel <= n_; ++channel) {
-      fdds::DataReader* reader = command_readers_[static_cast<std::size_t>(channel - 1)];
-      while (reader->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        const std::uint64_t step = command_.step();
-        if (gate_->check(command_.run_id(), command_.joint(), step, command_.torque(),
-                         dds::writer_id(info.publication_handle), k, channel) != Rejection::kNone) {
-          continue;
-        }
-        const int j = command_.joint() - 1;
-        hold_.command(j, step, command_.torque());
-        if (step == k) {
-          have_mask |= 1u << j;
-          stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
-                             1e-3);
-        }
-        if (freerun_) stats_.add_command_age(k - step);
+    fdds::DataReader* reader = command_readers_[static_cast<std::size_t>(channel - 1)];
+    while (reader->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const std::uint64_t step = command_.step();
+      if (gate_->check(command_.run_id(), command_.joint(), step, command_.torque(),
+                       dds::writer_id(info.publication_handle), k, channel) != Rejection::kNone) {
+        continue;
       }
+      const int j = command_.joint() - 1;
+      hold_.command(j, step, command_.torque());
+      if (step == k) {
+        have_mask |= 1u << j;
+        stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
+                           1e-3);
+      }
+      if (freerun_) stats_.add_command_age(k - step);
     }
   }
 
+  // Lockstep: the main thread starts step 0 and then keeps the clock; the listener (on_samples)
+  // and the loss timeout complete the steps (progress).
   int loop_lockstep() {
-    const std::uint32_t all = n_ >= 32 ? ~0u : (1u << n_) - 1u;
     tau_ = JointVector::Zero(n_);
-    for (k_ = 0; k_ < cfg_.steps; ++k_) {
-      const auto start = Clock::now();
-      drain_events();
-      apply_events(k_);
-      // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
-      // every 64 steps, and at every step while a joint is lost (its controller's return).
-      if ((k_ % kPeerWatchSteps) == 0 || hold_.lost_mask() != 0) {
-        if (const std::string why = watch_peers(); !why.empty()) return fail(why);
+    k_ = 0;
+    const dds::ListeningScope scope(listener_, *this, command_readers_);
+    auto lock = listener_.lock();
+    if (begin_step()) progress();
+    while (!finished_) {
+      // Wakes at the end of the run, else when the clock of the step under way may have
+      // something to say (a step that started later only moves that moment later).
+      listener_.wait_for(lock, next_clock_check(Clock::now()));
+      if (finished_) break;
+      if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
+      check_step_clock(Clock::now());
+    }
+    return result_;
+  }
+
+  // The listener's call (its lock held): one joint's new commands; maybe the step is complete.
+  void on_samples(fdds::DataReader* reader) override {
+    if (finished_) return;
+    for (int channel = 1; channel <= n_; ++channel) {
+      if (command_readers_[static_cast<std::size_t>(channel - 1)] == reader) {
+        take_commands_of(channel, k_, have_);
+        break;
       }
-      publish_step(k_);
-      // Wait for every joint that is live, or lost with its controller back (rejoining).
-      const std::uint32_t expected = (all & ~hold_.lost_mask()) | rejoining_;
-      std::uint32_t have = 0;
-      auto waited = Clock::duration::zero();
-      auto republished = start;
-      bool warned = false;
-      while ((have & expected) != expected) {
-        take_commands(k_, have);
-        if ((have & expected) == expected) break;
-        if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
-        const auto now = Clock::now();
-        waited = now - start;
-        if (waited > loss_timeout_) {
-          const std::uint32_t missing = expected & ~have;
-          if (cfg_.faults.safe_hold.end_run_on_loss) {
-            return fail("no command from joint " + joints_of(missing) + " for step " +
-                        std::to_string(k_) + " within " + std::to_string(loss_timeout_.count()) +
-                        " ms (faults.on_loss: end)");
-          }
-          for (int i = 0; i < n_; ++i) {
-            if (!(missing & (1u << i))) continue;
-            if (rejoining_ & (1u << i)) {
-              spdlog::warn("plant: joint {}: its restarted controller did not answer step {}",
-                           i + 1, k_);
-            } else {
-              hold_.lose(i, k_);
-            }
-          }
-          rejoining_ &= ~missing;
-          break;
-        }
-        // A restarted controller may have matched after state k went out: send it again.
-        if (rejoining_ && now - republished > std::chrono::milliseconds(20)) {
-          republish_joint_states(rejoining_ & ~have);
-          republished = now;
-        }
-        if (!warned && waited > options_.soft_timeout) {
-          warned = true;
-          stats_.add_soft_timeout();
-          spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
-                       options_.soft_timeout.count());
-        }
-        waitset_.wait(active_, to_duration(std::chrono::milliseconds(1)));
+    }
+    progress();
+  }
+
+  // Starts step k_: events due, the others' status, state k_ out; what it waits for. False if
+  // the run must end (result_ says how).
+  bool begin_step() {
+    step_start_ = Clock::now();
+    drain_events();
+    apply_events(k_);
+    // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
+    // every 64 steps, and at every step while a joint is lost (its controller's return).
+    if ((k_ % kPeerWatchSteps) == 0 || hold_.lost_mask() != 0) {
+      if (const std::string why = watch_peers(); !why.empty()) {
+        end_run(fail(why));
+        return false;
       }
-      rejoining_ &= ~have;
+    }
+    publish_step(k_);
+    // Wait for every joint that is live, or lost with its controller back (rejoining).
+    expected_ = (all_joints() & ~hold_.lost_mask()) | rejoining_;
+    have_ = 0;
+    republished_ = step_start_;
+    warned_ = false;
+    return true;
+  }
+
+  // Completes every step whose expected commands are in (several if every joint is lost).
+  void progress() {
+    while (!finished_ && (have_ & expected_) == expected_) {
+      rejoining_ &= ~have_;
       advance(k_);
       stats_.add_step(Clock::now());
       if (stats_.window_due()) publish_statistics(false);
+      if (++k_ == cfg_.steps) {
+        end_run(0);
+        return;
+      }
+      if (!begin_step()) return;
     }
-    return 0;
   }
+
+  void end_run(int result) {
+    result_ = result;
+    finished_ = true;
+    listener_.notify();
+  }
+
+  // The main thread's look at the clock of step k_ (the lock held): the soft warning, the loss
+  // of a joint that does not answer in time, a rejoining controller's resend.
+  void check_step_clock(Clock::time_point now) {
+    const auto waited = now - step_start_;
+    if (waited > loss_timeout_) {
+      const std::uint32_t missing = expected_ & ~have_;
+      if (cfg_.faults.safe_hold.end_run_on_loss) {
+        end_run(fail("no command from joint " + joints_of(missing) + " for step " +
+                     std::to_string(k_) + " within " + std::to_string(loss_timeout_.count()) +
+                     " ms (faults.on_loss: end)"));
+        return;
+      }
+      for (int i = 0; i < n_; ++i) {
+        if (!(missing & (1u << i))) continue;
+        if (rejoining_ & (1u << i)) {
+          spdlog::warn("plant: joint {}: its restarted controller did not answer step {}", i + 1,
+                       k_);
+        } else {
+          hold_.lose(i, k_);
+        }
+      }
+      rejoining_ &= ~missing;
+      expected_ &= have_;  // the step goes on without them
+      progress();
+      return;
+    }
+    // A restarted controller may have matched after state k went out: send it again.
+    if (rejoining_ && now - republished_ > std::chrono::milliseconds(20)) {
+      republish_joint_states(rejoining_ & ~have_);
+      republished_ = now;
+    }
+    if (!warned_ && waited > options_.soft_timeout) {
+      warned_ = true;
+      stats_.add_soft_timeout();
+      spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
+                   options_.soft_timeout.count());
+    }
+  }
+
+  // How long until check_step_clock may act: the step's soft warning or loss, a rejoining
+  // controller's resend; at most 50 ms (the stop signal).
+  Clock::duration next_clock_check(Clock::time_point now) const {
+    Clock::time_point next = now + std::chrono::milliseconds(50);
+    next = std::min(next, step_start_ + loss_timeout_);
+    if (!warned_) next = std::min(next, step_start_ + options_.soft_timeout);
+    if (rejoining_) next = std::min(next, republished_ + std::chrono::milliseconds(20));
+    return std::max(next - now, Clock::duration(std::chrono::microseconds(100)));
+  }
+
+  std::uint32_t all_joints() const { return n_ >= 32 ? ~0u : (1u << n_) - 1u; }
 
   // Safe hold and the RK4 step: the torque for [t_k, t_k+1) per joint (safe_hold.h), logged
   // when a joint changes mode; a lost joint's ownership is released for its next controller.
@@ -486,6 +550,7 @@ class PlantRun {
   }
 
   dds::Participant& p_;
+  dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
   const supervisor::RunConfig& cfg_;
   std::uint64_t run_id_;
@@ -503,8 +568,6 @@ class PlantRun {
   std::vector<fdds::DataWriter*> joint_writers_;  // [i]: joint i + 1's partition
   fdds::DataWriter* stats_writer_ = nullptr;
   std::vector<fdds::DataReader*> command_readers_;  // [i]: joint i + 1's partition
-  fdds::WaitSet waitset_;
-  fdds::ConditionSeq active_;
   fdds::DataReader* event_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;
   msg::ParticipantStatus peer_;
@@ -515,6 +578,12 @@ class PlantRun {
   bool joined_late_ = false;
   std::vector<msg::ScenarioEvent> pending_;
   std::uint64_t k_ = 0;
+  // Lockstep, the step under way (the listener's lock held for all of these):
+  Clock::time_point step_start_, republished_;
+  std::uint32_t expected_ = 0, have_ = 0;  // joints waited for, joints that answered
+  bool warned_ = false;                    // the soft timeout said for this step
+  bool finished_ = false;                  // the run ended (result_: 0, or fail's)
+  int result_ = 0;
   JointVector q_meas_, qdot_meas_, tau_;
   std::int64_t published_ns_ = 0;
   std::unique_ptr<CommandGate> gate_;
@@ -526,6 +595,7 @@ class PlantRun {
 }  // namespace
 
 int run_plant_node(const PlantNodeOptions& options) {
+  dds::LoopListener listener;  // outlives the participant's readers (loop_listener.h)
   dds::Participant participant(options.domain, options.profile, "armloop-plant");
   dds::StatusPublisher status(participant, "plant");
   supervisor::ReceivedScenario received;
@@ -543,7 +613,7 @@ int run_plant_node(const PlantNodeOptions& options) {
     return 1;
   }
   spdlog::info("plant: scenario '{}' (run {:016x})", received.cfg.name, received.sample.run_id());
-  PlantRun run(participant, status, received, options);
+  PlantRun run(participant, listener, status, received, options);
   const int rc = run.run();
   status.flush();
   return rc;

@@ -137,6 +137,18 @@ for profile in ("default", "udp"):
     results["lockstep"][profile] = entry
     if profile == "default":
         results["lockstep"].update(entry)
+# Where the gap comes from (default profile): the floor with a fourth process that takes every
+# sample (as armloop's recorder does), and the floor with a waiting thread instead of listeners.
+for name, label in (("recorder", "floor + a recorder process (default)"),
+                    ("waitset", "floor, a thread waits instead of listeners (default)")):
+    v = spread([x["steps_per_s"] if x else None for x in
+                (load(os.path.join(out, "floor-%s-%d.json" % (name, i)))
+                 for i in range(1, runs + 1))])
+    row("2 lockstep", label, v, "1/s")
+    results["lockstep"]["floor_with_%s_steps_per_s" % name] = med(v)
+    if v and results["lockstep"].get("armloop_steps_per_s"):
+        results["lockstep"]["ratio_vs_floor_with_%s" % name] = (
+            results["lockstep"]["armloop_steps_per_s"] / v["median"])
 rtt, per_s = [], []
 try:
     for line in open(os.path.join(out, "ddsperf.out")):

@@ -45,22 +45,14 @@ struct PeerStatus {
   bool vanished = false;  // its writer lost liveliness (the process is gone)
 };
 
-// What arrived for one step, as far as the record needs it: PlantState is 750 bytes for any n
-// (16 joints' arrays), which made the recorder the largest process (41 MB for a 20 s run;
-// docs/performance.md). The joints' values live in JointSample, n per step.
+// What arrived for one step, beside the record's rows: PlantState is 750 bytes for any n (16
+// joints' arrays) and a diagnostics sample 96, so the samples go straight into the record's rows
+// (n per step) as they arrive, and nothing is kept twice (docs/performance.md: footprint).
 struct StepSamples {
   bool has_state = false;
   double payload_mass = 0;                          // PlantState.payload_mass [kg]
   std::uint32_t safe_hold_mask = 0, lost_mask = 0;  // PlantState's, as of state k
   std::uint32_t command_mask = 0, diag_mask = 0;    // bit j: joint j+1's sample arrived
-};
-
-// Joint i's share of PlantState k.
-struct JointSample {
-  double q = 0, qdot = 0;               // measured [rad], [rad/s]
-  double q_true = 0, qdot_true = 0;     // true [rad], [rad/s]
-  double torque_prev = 0;               // applied over [t_k-1, t_k) [N*m]
-  std::uint32_t last_command_step = 0;  // the step of the joint's newest applied command
 };
 
 class SupervisorRun {
@@ -97,11 +89,14 @@ class SupervisorRun {
                               dds::durable_writer_qos());
     stats_reader_ = p_.reader(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                               dds::loop_reader_qos(true));
-    // Every step's samples, allocated once: state 0..N (N carries the last torque).
+    // Every step's samples, allocated once: state 0..N (N carries the last torque). A row
+    // starts as "nothing arrived": no diagnostics (NaN, as JointOutput's defaults), no torque.
     steps_.resize(cfg_.steps + 1);
-    joint_samples_.resize((cfg_.steps + 1) * static_cast<std::size_t>(n_));
+    rows_.assign(cfg_.steps * static_cast<std::size_t>(n_),
+                 joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{}));
+    last_command_steps_.resize((cfg_.steps + 1) * static_cast<std::size_t>(n_));
     command_torques_.resize(cfg_.steps * static_cast<std::size_t>(n_));
-    diags_.resize(cfg_.steps * static_cast<std::size_t>(n_));
+    guard_events_.assign(static_cast<std::size_t>(n_), {0, 0});
   }
 
   int run() {
@@ -262,11 +257,19 @@ class SupervisorRun {
       s.payload_mass = state_.payload_mass();
       s.safe_hold_mask = state_.safe_hold_mask();
       s.lost_mask = state_.lost_mask();
+      const std::uint64_t k = state_.step();
       for (int j = 0; j < n_; ++j) {
         const auto u = static_cast<std::size_t>(j);
-        joint_samples_[slot(state_.step(), j)] = {
-            state_.q()[u],         state_.qdot()[u],        state_.q_true()[u],
-            state_.qdot_true()[u], state_.torque_prev()[u], state_.last_command_step()[u]};
+        if (k < cfg_.steps) {
+          JointRow& row = rows_[slot(k, j)];
+          row.q = state_.q_true()[u];
+          row.qdot = state_.qdot_true()[u];
+          row.q_meas = state_.q()[u];
+          row.qdot_meas = state_.qdot()[u];
+        }
+        // State k reports the torque the plant applied over step k - 1.
+        if (k > 0) rows_[slot(k - 1, j)].u = state_.torque_prev()[u];
+        last_command_steps_[slot(k, j)] = state_.last_command_step()[u];
         // As the plant does: a lost joint's next writer may own it.
         if (state_.lost_mask() & (1u << j)) gate_.release(j + 1);
       }
@@ -292,7 +295,21 @@ class SupervisorRun {
       any = true;
       const int j = d.joint() - 1;
       if (d.run_id() != run_id_ || d.step() >= cfg_.steps || j < 0 || j >= n_) continue;
-      diags_[slot(d.step(), j)] = d;
+      JointRow& row = rows_[slot(d.step(), j)];
+      row.q_hat = d.q_hat_next();
+      row.e_m = d.model_error();
+      row.e_u = d.command_error();
+      row.sens_model = d.model_sensitivity();
+      row.k1 = d.k1();
+      row.k2 = d.k2();
+      row.k3 = d.k3();
+      row.adapt = d.adaptation_active();
+      // The count so far: the newest step's is the run's.
+      auto& [guard_step, guard_count] = guard_events_[static_cast<std::size_t>(j)];
+      if (d.step() >= guard_step) {
+        guard_step = d.step();
+        guard_count = d.guard_events();
+      }
       steps_[d.step()].diag_mask |= 1u << j;
     }
     msg::LoopStatistics st;
@@ -442,15 +459,17 @@ class SupervisorRun {
     take_checkpoints();
   }
 
-  RunRecord build_record() const {
+  // The record from the rows (moved out: the samples are gone afterwards): the reference, the
+  // commanded torque where no later state reports the applied one, the fault events; steps
+  // without a state are left out.
+  RunRecord take_record() {
     RunRecord rec;
     rec.joint_count = n_;
     rec.steps_expected = cfg_.steps;
     rec.steps.reserve(cfg_.steps);
-    rec.joints.reserve(cfg_.steps * static_cast<std::size_t>(n_));
     for (const auto& c : cfg_.controllers) rec.controller.push_back(c.label());
     rec.events = events_;
-    rec.guard_events.assign(static_cast<std::size_t>(n_), 0);
+    for (const auto& [step, count] : guard_events_) rec.guard_events.push_back(count);
     if (run_stats_) {
       const msg::LoopStatistics& s = *run_stats_;
       rec.rejected = {{"wrong_run", s.rejected_wrong_run()},
@@ -464,41 +483,26 @@ class SupervisorRun {
     controller::ArmSignals arm;
     JointVector q_d_next;
     add_fault_events(rec);
+    std::size_t kept = 0;  // rows of steps with a state, compacted in place
     for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
       const StepSamples& s = steps_[k];
       if (!step_complete(k)) ++rec.samples_lost;
       if (!s.has_state) continue;  // nothing to show for this step
       sample_reference(cfg_, k, arm, q_d_next);
       rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.payload_mass});
-      const StepSamples& next = steps_[k + 1];
       for (int i = 0; i < n_; ++i) {
-        const std::size_t at = slot(k, i);
-        const auto u = static_cast<std::size_t>(i);
-        controller::JointOutput out;
-        if (s.diag_mask & (1u << i)) {
-          const auto& d = diags_[at];
-          out.q_hat_next = d.q_hat_next();
-          out.model_error = d.model_error();
-          out.command_error = d.command_error();
-          out.model_sensitivity = d.model_sensitivity();
-          out.k1 = d.k1();
-          out.k2 = d.k2();
-          out.k3 = d.k3();
-          out.adaptation_active = d.adaptation_active();
-          rec.guard_events[u] = d.guard_events();
+        JointRow& row = rows_[slot(k, i)];
+        row.q_d = arm.q_d[i];
+        // No state k + 1 to report the applied torque: the command, limited as the plant would.
+        if (!steps_[k + 1].has_state && (s.command_mask & (1u << i))) {
+          row.u = applied_torque(cfg_, command_torques_[slot(k, i)]);
         }
-        // The torque the plant applied (state k+1 reports it); else the command, limited.
-        double applied = controller::kNoValue;
-        if (next.has_state) {
-          applied = joint_samples_[at + static_cast<std::size_t>(n_)].torque_prev;
-        } else if (s.command_mask & (1u << i)) {
-          applied = applied_torque(cfg_, command_torques_[at]);
-        }
-        const JointSample& js = joint_samples_[at];
-        rec.joints.push_back(
-            joint_row(js.q_true, js.qdot_true, js.q, js.qdot, arm.q_d[i], applied, out));
+        if (kept != slot(k, i)) rows_[kept] = row;
+        ++kept;
       }
     }
+    rows_.resize(kept);
+    rec.joints = std::move(rows_);
     return rec;
   }
 
@@ -516,8 +520,7 @@ class SupervisorRun {
         const double t = static_cast<double>(k - 1) * cfg_.dt();
         if (is_lost && !was_lost) {
           rec.events.push_back({k - 1, t, kJointLostEvent,
-                                static_cast<double>(joint_samples_[slot(k, j)].last_command_step),
-                                j + 1});
+                                static_cast<double>(last_command_steps_[slot(k, j)]), j + 1});
         } else if (is_held && !is_lost && (was_lost || !was_held)) {
           rec.events.push_back({k - 1, t, kHandoverEvent, 0.0, j + 1});
         } else if (!is_held && was_held) {
@@ -565,8 +568,8 @@ class SupervisorRun {
 
   int write(double wall, const std::string& failure) {
     const std::string dir = o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir;
-    const RunRecord rec = build_record();
-    release_samples();  // the record has them now: the run directory's writers need room
+    const RunRecord rec = take_record();
+    release_samples();  // the record has what it needs: the run directory's writers need room
     const RunMetrics metrics = compute_metrics(cfg_, rec);
     const RunTiming t = timing(wall);
     try {
@@ -629,9 +632,9 @@ class SupervisorRun {
 
   void release_samples() {
     std::vector<StepSamples>().swap(steps_);
-    std::vector<JointSample>().swap(joint_samples_);
+    std::vector<JointRow>().swap(rows_);
+    std::vector<std::uint32_t>().swap(last_command_steps_);
     std::vector<double>().swap(command_torques_);
-    std::vector<msg::ControllerDiagnostics>().swap(diags_);
   }
 
   int finish_failed(const std::string& why) {
@@ -668,9 +671,11 @@ class SupervisorRun {
   std::unique_ptr<dds::StatusWatch> status_watch_;
   std::map<std::string, PeerStatus> peers_;
   std::vector<StepSamples> steps_;                 // 0..N
-  std::vector<JointSample> joint_samples_;         // (N + 1) x n, step-major
+  std::vector<JointRow> rows_;                     // N x n, step-major: the record's rows
+  std::vector<std::uint32_t> last_command_steps_;  // (N + 1) x n: PlantState.last_command_step
   std::vector<double> command_torques_;            // N x n: the commanded torque [N*m]
-  std::vector<msg::ControllerDiagnostics> diags_;  // N x n
+  // Per joint: the step of the newest diagnostics taken, and its guard-event count.
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> guard_events_;
   std::vector<EventRow> events_;
   std::map<int, std::string> checkpoints_;
   std::optional<msg::LoopStatistics> run_stats_;
