@@ -54,6 +54,20 @@ void StatusPublisher::flush(std::chrono::milliseconds timeout) {
 
 bool StatusWatch::next(msg::ParticipantStatus& sample, Gone& gone) {
   gone.name.clear();
+  // The samples first: whatever a process said before it went (a plant's DONE just before it
+  // exits) is read before it is reported gone.
+  fdds::SampleInfo info;
+  while (reader_->take_next_sample(&sample, &info) ==
+         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    bool known = false;
+    for (Writer& w : writers_) known = known || w.handle == info.publication_handle;
+    if (!known) {
+      writers_.push_back(
+          {info.publication_handle, {sample.participant().to_string(), sample.instance()}});
+    }
+    return true;
+  }
   fdds::LivelinessChangedStatus live;
   if (reader_->get_liveliness_changed_status(live) ==
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK &&
@@ -68,18 +82,6 @@ bool StatusWatch::next(msg::ParticipantStatus& sample, Gone& gone) {
   if (!pending_.empty()) {
     gone = pending_.back();
     pending_.pop_back();
-    return true;
-  }
-  fdds::SampleInfo info;
-  while (reader_->take_next_sample(&sample, &info) ==
-         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    bool known = false;
-    for (Writer& w : writers_) known = known || w.handle == info.publication_handle;
-    if (!known) {
-      writers_.push_back(
-          {info.publication_handle, {sample.participant().to_string(), sample.instance()}});
-    }
     return true;
   }
   return false;

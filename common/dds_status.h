@@ -79,8 +79,9 @@ class StatusWatch {
   };
 
   explicit StatusWatch(fdds::DataReader* reader) : reader_(reader) {}
-  // Takes the next status sample; false when none is left. Sets `gone` to a participant whose
-  // process is gone (then returns true with no sample), else clears it.
+  // Takes the next status sample; false when none is left. Once the samples are read, sets
+  // `gone` to a participant whose process is gone (then returns true with no sample), else
+  // clears it: what a process said before it went comes before the news that it went.
   bool next(msg::ParticipantStatus& sample, Gone& gone);
 
  private:
