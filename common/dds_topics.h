@@ -25,8 +25,7 @@ inline constexpr const char* kCommandTopic = "armloop/joint_command";   // Joint
 // writer-side filtering when a controller's filtered reader came back after a restart.)
 std::string joint_partition(int joint);
 inline constexpr const char* kEveryJointPartition = "joint-*";
-inline constexpr const char* kDiagnosticsTopic = "armloop/diagnostics";  // ControllerDiagnostics
-inline constexpr const char* kCheckpointTopic = "armloop/checkpoint";    // JointCheckpoint
+inline constexpr const char* kCheckpointTopic = "armloop/checkpoint";  // JointCheckpoint
 // The supervisor's copy of each joint's latest checkpoint, which outlives the controller.
 inline constexpr const char* kCheckpointStoreTopic = "armloop/checkpoint_store";
 inline constexpr const char* kLoopStatisticsTopic = "armloop/loop_statistics";  // LoopStatistics

@@ -73,8 +73,6 @@ class ControllerRun : public dds::LoopListener::Target {
     }
     command_writer_ = p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
                                 command_qos, dds::joint_partition(options.joint));
-    diag_writer_ = p_.writer(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
-                             dds::loop_writer_qos());
     checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
                                    dds::durable_writer_qos());
     fdds::Topic* store_topic = p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic);
@@ -108,8 +106,7 @@ class ControllerRun : public dds::LoopListener::Target {
         [&] {
           return subscription_matches(state_reader_) >= 1 &&
                  (!centralized_ || subscription_matches(arm_reader_) >= 1) &&
-                 publication_matches(command_writer_) >= 2 &&
-                 publication_matches(diag_writer_) >= 1;
+                 publication_matches(command_writer_) >= 2;
         },
         [] { return stop_requested(); }, options_.ready_timeout);
     if (!matched) {
@@ -154,9 +151,10 @@ class ControllerRun : public dds::LoopListener::Target {
     }
     publish_checkpoint(true);
     const auto ack = to_duration(std::chrono::seconds(2));
-    // The supervisor must hold the last diagnostics and the checkpoint; the plant has already
-    // used (or no longer needs) every command, and may be gone: no wait on those.
-    diag_writer_->wait_for_acknowledgments(ack);
+    // The supervisor must hold the last commands (their diagnostics are in the record) and the
+    // checkpoint. The plant has used every command, and may be gone: a killed plant's reader
+    // stays matched until its lease ends, hence the bound.
+    command_writer_->wait_for_acknowledgments(ack);
     checkpoint_writer_->wait_for_acknowledgments(ack);
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(steps_));
     spdlog::info("{}: done, {} steps", status_.name(), steps_);
@@ -271,7 +269,7 @@ class ControllerRun : public dds::LoopListener::Target {
   }
 
   // One step: the whole arm's measured state for a centralized controller (the PlantState of
-  // the same step), the reference, the controller, the command and the diagnostics.
+  // the same step), the reference, the controller, the command with its diagnostics.
   void answer(const msg::JointState& js) {
     const std::uint64_t k = js.step();
     if (centralized_ && !read_arm(k)) return;
@@ -284,20 +282,17 @@ class ControllerRun : public dds::LoopListener::Target {
     command_.step(static_cast<std::uint32_t>(k));
     // Limited here as the in-process runner limits it: the plant refuses what exceeds the limit.
     command_.torque(supervisor::applied_torque(cfg_, out.u));
+    msg::StepDiagnostics& d = command_.diagnostics();
+    d.q_hat_next(out.q_hat_next);
+    d.model_error(out.model_error);
+    d.command_error(out.command_error);
+    d.k1(out.k1);
+    d.k2(out.k2);
+    d.k3(out.k3);
+    d.adaptation_active(out.adaptation_active);
+    d.model_sensitivity(out.model_sensitivity);
+    d.guard_events(controller_->guard_events());
     send_command(k);
-    diag_.joint(static_cast<std::uint16_t>(options_.joint));
-    diag_.run_id(run_id_);
-    diag_.step(static_cast<std::uint32_t>(k));
-    diag_.q_hat_next(out.q_hat_next);
-    diag_.model_error(out.model_error);
-    diag_.command_error(out.command_error);
-    diag_.k1(out.k1);
-    diag_.k2(out.k2);
-    diag_.k3(out.k3);
-    diag_.adaptation_active(out.adaptation_active);
-    diag_.model_sensitivity(out.model_sensitivity);
-    diag_.guard_events(controller_->guard_events());
-    diag_writer_->write(&diag_);
     steps_ = k + 1;
     answered_ = true;
     if (steps_ % cfg_.faults.checkpoint_period_steps == 0) publish_checkpoint(false);
@@ -375,7 +370,6 @@ class ControllerRun : public dds::LoopListener::Target {
   fdds::DataReader* status_reader_ = nullptr;
   std::unique_ptr<dds::StatusWatch> status_watch_;
   fdds::DataWriter* command_writer_ = nullptr;
-  fdds::DataWriter* diag_writer_ = nullptr;
   fdds::DataWriter* checkpoint_writer_ = nullptr;
   fdds::DataReader* store_reader_ = nullptr;
   msg::JointCheckpoint checkpoint_;
@@ -390,7 +384,6 @@ class ControllerRun : public dds::LoopListener::Target {
   std::uint64_t steps_ = 0;
   bool plant_done_ = false, failed_ = false;
   msg::JointCommand command_;
-  msg::ControllerDiagnostics diag_;
   msg::PlantState plant_state_;
   msg::JointState state_;
   std::chrono::steady_clock::time_point last_state_;  // the newest state of this joint taken

@@ -1,6 +1,6 @@
 // armloop-controller's DDS adapter: the controller of one joint. Reads only its own joint's
-// JointState (its joint's DDS partition), plus the scenario; writes its JointCommand and its
-// ControllerDiagnostics every step, and its learned weights (JointCheckpoint) at the end. The
+// JointState (its joint's DDS partition), plus the scenario; writes its JointCommand (with the
+// step's diagnostics inside) every step, and its learned weights (JointCheckpoint) at the end. The
 // centralized baseline computed_torque also reads PlantState (the whole arm), as it must.
 #pragma once
 

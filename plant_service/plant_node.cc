@@ -291,7 +291,10 @@ class PlantRun : public dds::LoopListener::Target {
       // something to say (a step that started later only moves that moment later).
       listener_.wait_for(lock, next_clock_check(Clock::now()));
       if (finished_) break;
-      if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
+      if (stop_requested()) {
+        end_run(fail("stopped at step " + std::to_string(k_)));  // no callback steps on
+        break;
+      }
       check_step_clock(Clock::now());
     }
     return result_;

@@ -285,7 +285,7 @@ int main(int argc, char** argv) {
   std::string echo_topic;
   auto* echo = app.add_subcommand("echo", "Print the samples of one topic of a running bench");
   echo->add_option("TOPIC", echo_topic,
-                   "plant_state, joint_state, joint_command, diagnostics, status, events, "
+                   "plant_state, joint_state, joint_command, status, events, "
                    "loop_statistics, scenario, checkpoint")
       ->required();
   echo->add_option("--joint", mon.joint, "Only this joint (keyed topics)")

@@ -85,17 +85,13 @@ std::string format(const msg::JointState& s) {
   return b;
 }
 std::string format(const msg::JointCommand& c) {
-  char b[160];
-  std::snprintf(b, sizeof b, "joint %u run %s step %u torque %.9g controller %s", c.joint(),
-                hex(c.run_id()).c_str(), c.step(), c.torque(), hex(c.controller_run_id()).c_str());
-  return b;
-}
-std::string format(const msg::ControllerDiagnostics& d) {
-  char b[320];
+  const msg::StepDiagnostics& d = c.diagnostics();
+  char b[400];
   std::snprintf(b, sizeof b,
-                "joint %u run %s step %u q_hat_next %.9g e_m %.3g e_u %.3g K (%.6g, %.6g, %.6g) "
-                "adapt %d sens %.3g guards %" PRIu64,
-                d.joint(), hex(d.run_id()).c_str(), d.step(), d.q_hat_next(), d.model_error(),
+                "joint %u run %s step %u torque %.9g controller %s | q_hat_next %.9g e_m %.3g "
+                "e_u %.3g K (%.6g, %.6g, %.6g) adapt %d sens %.3g guards %" PRIu64,
+                c.joint(), hex(c.run_id()).c_str(), c.step(), c.torque(),
+                hex(c.controller_run_id()).c_str(), d.q_hat_next(), d.model_error(),
                 d.command_error(), d.k1(), d.k2(), d.k3(), d.adaptation_active() ? 1 : 0,
                 d.model_sensitivity(), d.guard_events());
   return b;
@@ -141,7 +137,6 @@ int joint_of(const T&) {
 }
 int joint_of(const msg::JointState& s) { return s.joint(); }
 int joint_of(const msg::JointCommand& s) { return s.joint(); }
-int joint_of(const msg::ControllerDiagnostics& s) { return s.joint(); }
 int joint_of(const msg::JointCheckpoint& s) { return s.joint(); }
 
 template <class PubSubType, class T>
@@ -185,9 +180,6 @@ int echo_command(const std::string& topic, const MonitorOptions& o) {
   if (topic == "joint_command")
     return echo<msg::JointCommandPubSubType, msg::JointCommand>(p, dds::kCommandTopic, watch_qos(),
                                                                 o);
-  if (topic == "diagnostics")
-    return echo<msg::ControllerDiagnosticsPubSubType, msg::ControllerDiagnostics>(
-        p, dds::kDiagnosticsTopic, watch_qos(), o);
   if (topic == "loop_statistics")
     return echo<msg::LoopStatisticsPubSubType, msg::LoopStatistics>(p, dds::kLoopStatisticsTopic,
                                                                     watch_qos(), o);
@@ -203,7 +195,7 @@ int echo_command(const std::string& topic, const MonitorOptions& o) {
     return echo<msg::JointCheckpointPubSubType, msg::JointCheckpoint>(p, dds::kCheckpointTopic,
                                                                       durable, o);
   throw ConfigError("unknown topic '" + topic +
-                    "' (plant_state, joint_state, joint_command, diagnostics, status, events, "
+                    "' (plant_state, joint_state, joint_command, status, events, "
                     "loop_statistics, scenario, checkpoint)");
 }
 
@@ -238,8 +230,6 @@ int top_command(const MonitorOptions& o) {
   auto* state_r = p.reader(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), watch_qos());
   auto* command_r = p.reader(p.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), watch_qos(),
                              dds::kEveryJointPartition);
-  auto* diag_r =
-      p.reader(p.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic), watch_qos());
   auto* stats_r =
       p.reader(p.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic), watch_qos());
 
@@ -294,13 +284,10 @@ int top_command(const MonitorOptions& o) {
       msg::JointCommand c;
       while (dds::take_valid(command_r, c)) {
         topics[dds::kCommandTopic].add(c.joint(), c.step());
-        joints[c.joint()].torque = c.torque();
-        joints[c.joint()].have_command = true;
-      }
-      msg::ControllerDiagnostics d;
-      while (dds::take_valid(diag_r, d)) {
-        topics[dds::kDiagnosticsTopic].add(d.joint(), d.step());
-        JointView& v = joints[d.joint()];
+        JointView& v = joints[c.joint()];
+        v.torque = c.torque();
+        v.have_command = true;
+        const msg::StepDiagnostics& d = c.diagnostics();
         v.k1 = d.k1();
         v.k2 = d.k2();
         v.k3 = d.k3();
@@ -339,8 +326,7 @@ int top_command(const MonitorOptions& o) {
     std::snprintf(line, sizeof line, "%-26s %12s %10s %8s\n", "topic", "rate [1/s]", "samples",
                   "gaps");
     out << line;
-    for (const char* t : {dds::kPlantStateTopic, dds::kCommandTopic, dds::kDiagnosticsTopic,
-                          dds::kLoopStatisticsTopic}) {
+    for (const char* t : {dds::kPlantStateTopic, dds::kCommandTopic, dds::kLoopStatisticsTopic}) {
       const TopicWatch& w = topics[t];
       std::snprintf(line, sizeof line, "%-26s %12.1f %10llu %8llu\n", t,
                     static_cast<double>(w.window) / elapsed,

@@ -20,7 +20,7 @@ struct MonitorOptions {
   bool once = false;  // top: print one snapshot and exit
 };
 
-// The topics `echo` knows, by short name: plant_state, joint_state, joint_command, diagnostics,
+// The topics `echo` knows, by short name: plant_state, joint_state, joint_command,
 // status, events, loop_statistics, scenario, checkpoint.
 int echo_command(const std::string& topic, const MonitorOptions& options);
 int top_command(const MonitorOptions& options);

@@ -46,13 +46,13 @@ struct PeerStatus {
 };
 
 // What arrived for one step, beside the record's rows: PlantState is 750 bytes for any n (16
-// joints' arrays) and a diagnostics sample 96, so the samples go straight into the record's rows
-// (n per step) as they arrive, and nothing is kept twice (docs/performance.md: footprint).
+// joints' arrays), so the samples go straight into the record's rows (n per step) as they arrive,
+// and nothing is kept twice (docs/performance.md: footprint).
 struct StepSamples {
   bool has_state = false;
   double payload_mass = 0;                          // PlantState.payload_mass [kg]
   std::uint32_t safe_hold_mask = 0, lost_mask = 0;  // PlantState's, as of state k
-  std::uint32_t command_mask = 0, diag_mask = 0;    // bit j: joint j+1's sample arrived
+  std::uint32_t command_mask = 0;                   // bit j: joint j+1's command arrived
 };
 
 class SupervisorRun {
@@ -81,8 +81,6 @@ class SupervisorRun {
                               dds::loop_reader_qos(true));
     command_reader_ = p_.reader(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
                                 dds::loop_reader_qos(true), dds::kEveryJointPartition);
-    diag_reader_ = p_.reader(p_.topic<msg::ControllerDiagnosticsPubSubType>(dds::kDiagnosticsTopic),
-                             dds::loop_reader_qos(true));
     checkpoint_reader_ = p_.reader(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
                                    dds::durable_reader_qos());
     store_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic),
@@ -289,13 +287,9 @@ class SupervisorRun {
       }
       command_torques_[slot(c.step(), j)] = c.torque();
       steps_[c.step()].command_mask |= 1u << j;
-    }
-    msg::ControllerDiagnostics d;
-    while (dds::take_valid(diag_reader_, d)) {
-      any = true;
-      const int j = d.joint() - 1;
-      if (d.run_id() != run_id_ || d.step() >= cfg_.steps || j < 0 || j >= n_) continue;
-      JointRow& row = rows_[slot(d.step(), j)];
+      // What the controller computed for it (the record's columns).
+      const msg::StepDiagnostics& d = c.diagnostics();
+      JointRow& row = rows_[slot(c.step(), j)];
       row.q_hat = d.q_hat_next();
       row.e_m = d.model_error();
       row.e_u = d.command_error();
@@ -306,11 +300,10 @@ class SupervisorRun {
       row.adapt = d.adaptation_active();
       // The count so far: the newest step's is the run's.
       auto& [guard_step, guard_count] = guard_events_[static_cast<std::size_t>(j)];
-      if (d.step() >= guard_step) {
-        guard_step = d.step();
+      if (c.step() >= guard_step) {
+        guard_step = c.step();
         guard_count = d.guard_events();
       }
-      steps_[d.step()].diag_mask |= 1u << j;
     }
     msg::LoopStatistics st;
     while (dds::take_valid(stats_reader_, st)) {
@@ -361,9 +354,6 @@ class SupervisorRun {
         if (!(s.command_mask & (1u << j)))
           what +=
               (what.empty() ? "" : ", ") + std::string("command of joint ") + std::to_string(j + 1);
-        if (!(s.diag_mask & (1u << j)))
-          what += (what.empty() ? "" : ", ") + std::string("diagnostics of joint ") +
-                  std::to_string(j + 1);
       }
       if (!what.empty()) return "step " + std::to_string(k) + ": " + what;
     }
@@ -371,7 +361,7 @@ class SupervisorRun {
   }
 
   // Advances recorded_ over the steps that are complete, up to k. A joint the plant held is
-  // excused from commands and diagnostics (the record marks the gap with fault events).
+  // excused from commands (the record marks the gap with fault events).
   bool complete_up_to(std::uint64_t k) {
     for (; recorded_ < k; ++recorded_) {
       if (!step_complete(recorded_)) return false;
@@ -383,10 +373,10 @@ class SupervisorRun {
     const std::uint32_t all = (1u << n_) - 1u;
     const StepSamples& s = steps_[k];
     if (!s.has_state) return false;
-    if (s.command_mask == all && s.diag_mask == all) return true;
+    if (s.command_mask == all) return true;
     bool known = false;
     const std::uint32_t held = held_at(k, known);
-    return (s.command_mask | held) == all && (s.diag_mask | held) == all;
+    return (s.command_mask | held) == all;
   }
 
   // Receives until the plant is done and every sample is in (or the run failed).
@@ -396,7 +386,7 @@ class SupervisorRun {
     const bool tty = isatty(fileno(stderr)) != 0;
     while (true) {
       // In batches: the recorder is off the loop's critical path, and waking for each of the
-      // 1 + 2n samples of a step took CPU from the plant and the controllers (2 cores, 4
+      // 1 + 2n samples of a step (then) took CPU from the plant and the controllers (2 cores, 4
       // processes; docs/performance.md). The readers keep every sample meanwhile.
       std::this_thread::sleep_for(kRecordBatch);
       if (drain()) last_sample = Clock::now();
@@ -660,7 +650,6 @@ class SupervisorRun {
   fdds::DataReader* status_reader_ = nullptr;
   fdds::DataReader* state_reader_ = nullptr;
   fdds::DataReader* command_reader_ = nullptr;
-  fdds::DataReader* diag_reader_ = nullptr;
   fdds::DataReader* checkpoint_reader_ = nullptr;
   fdds::DataWriter* store_writer_ = nullptr;
   msg::JointCheckpoint checkpoint_;

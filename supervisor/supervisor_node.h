@@ -1,6 +1,7 @@
 // armloop-supervisor's DDS side: publishes the scenario (durable), waits until the plant and
 // every joint's controller hold it and are matched (the ready handshake), starts the run and
-// injects its events, records every step of state, commands and diagnostics as it arrives, and
+// injects its events, records every step of state and commands (with the controllers'
+// diagnostics inside) as they arrive, and
 // writes the run directory from what it received, nothing else. docs/architecture.md has the
 // sync contract.
 #pragma once

@@ -65,9 +65,11 @@ TEST(DdsTypesTest, JointCommandIsKeyedByJoint) {
 }
 
 TEST(DdsTypesTest, DiagnosticsEventsAndStatisticsRoundTrip) {
-  ControllerDiagnostics d;
-  d.joint(2);
-  d.step(7);
+  JointCommand c;  // the diagnostics travel inside the command they explain
+  c.joint(2);
+  c.step(7);
+  c.torque(12.5);
+  StepDiagnostics& d = c.diagnostics();
   d.q_hat_next(0.5);
   d.model_error(-1e-4);
   d.command_error(3e-3);
@@ -75,7 +77,9 @@ TEST(DdsTypesTest, DiagnosticsEventsAndStatisticsRoundTrip) {
   d.k2(-160);
   d.k3(-300000);
   d.adaptation_active(true);
-  EXPECT_EQ(round_trip<ControllerDiagnosticsPubSubType>(d), d);
+  d.guard_events(3);
+  EXPECT_EQ(round_trip<JointCommandPubSubType>(c), c);
+  EXPECT_EQ(round_trip<JointCommandPubSubType>(c).diagnostics().k3(), -300000);
 
   ScenarioEvent e;
   e.event_id(3);
@@ -95,7 +99,6 @@ TEST(DdsTypesTest, EveryTypeHasABoundedSize) {
   // Fixed-size arrays and bounded strings: the middleware can preallocate every sample.
   EXPECT_TRUE(PlantStatePubSubType().is_bounded());
   EXPECT_TRUE(JointCommandPubSubType().is_bounded());
-  EXPECT_TRUE(ControllerDiagnosticsPubSubType().is_bounded());
   // ScenarioEvent holds an enum, which fastddsgen 2.3 reports as unbounded although its size is
   // fixed; events are rare, so nothing needs it preallocated.
   EXPECT_TRUE(LoopStatisticsPubSubType().is_bounded());
