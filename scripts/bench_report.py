@@ -257,7 +257,7 @@ row("6 scale", "8 in-process runs, 2 workers: speed-up", spread([speedup]), "x",
     None if speedup is None else speedup >= 1.8)
 results["sweep"] = {"wall_1_worker_s": w1, "wall_2_workers_s": w2, "speedup_2_workers": speedup}
 scale = {}
-base = None
+base = floor_base = None
 for s, n in (("payload-fixed_pid-w10", 2), ("arm3-payload-fixed_pid", 3),
              ("arm6-payload-fixed_pid", 6)):
     ipr = [load(os.path.join(out, "n-%s-ip%d" % (s, i), "summary.json")) for i in range(1, runs + 1)]
@@ -271,7 +271,15 @@ for s, n in (("payload-fixed_pid-w10", 2), ("arm3-payload-fixed_pid", 3),
     row("6 scale", "n = %d: lockstep steps/s" % n, sps, "1/s",
         "" if n == 2 else ">= 0.5 x n = 2 (%.2f)" % vs if vs else "",
         None if n == 2 or vs is None else vs >= 0.5)
-    scale[str(n)] = {"inprocess_ns_per_step": med(ns), "lockstep_steps_per_s": med(sps)}
+    fl = spread([x["steps_per_s"] if x else None for x in
+                 (load(os.path.join(out, "floor-n%d-%d.json" % (n, i))) for i in range(1, runs + 1))])
+    if n == 2:
+        floor_base = med(fl)
+    fvs = None if not floor_base or fl is None else fl["median"] / floor_base
+    row("6 scale", "n = %d: middleware floor steps/s" % n, fl, "1/s",
+        "" if n == 2 or fvs is None else "(%.2f x its n = 2)" % fvs)
+    scale[str(n)] = {"inprocess_ns_per_step": med(ns), "lockstep_steps_per_s": med(sps),
+                     "floor_steps_per_s": med(fl), "floor_vs_n2": fvs, "armloop_vs_n2": vs}
 results["scale_joints"] = scale
 dyn = load(os.path.join(out, "dyn.json"))
 if dyn:
