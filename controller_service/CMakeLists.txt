@@ -7,12 +7,20 @@ armloop_library(controller_core
           state_archive.h
   PUBLIC_DEPS armloop::common armloop::plant_core)
 
+# A joint's part of the run, resolved from the scenario (run_contract/), and its controller built
+# from it: the weight checkpoints it loads and saves, and the inputs it reads at each step.
+armloop_library(controller_config
+  SOURCES controller_config.cc controller_factory.cc controller_setup.cc weights_io.cc
+          joint_inputs.cc
+  HEADERS controller_config.h controller_factory.h controller_setup.h weights_io.h joint_inputs.h
+  PUBLIC_DEPS controller_core armloop::run_contract armloop::proto_types)
+
 # One joint's controller as a DDS participant (thin adapter over controller_core).
 armloop_library(controller_node
   SOURCES controller_node.cc
   HEADERS controller_node.h
   PUBLIC_DEPS controller_core
-  PRIVATE_DEPS armloop::dds_runtime armloop::supervisor_dds spdlog::spdlog)
+  PRIVATE_DEPS controller_config armloop::dds_runtime armloop::run_contract_dds spdlog::spdlog)
 
 armloop_executable(armloop-controller
   SOURCES controller_main.cc

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <thread>
 #include <vector>
@@ -15,11 +16,12 @@
 #include "common/errors.h"
 #include "common/loop_listener.h"
 #include "common/stop_signal.h"
+#include "controller_service/controller_config.h"
+#include "controller_service/controller_setup.h"
+#include "controller_service/joint_inputs.h"
 #include "controller_service/neuro_pid.h"
-#include "supervisor/controller_setup.h"
-#include "supervisor/loop_parts.h"
-#include "supervisor/scenario_channel.h"
-#include "supervisor/weights_io.h"
+#include "controller_service/weights_io.h"
+#include "run_contract/scenario_channel.h"
 
 namespace armloop::controller {
 
@@ -38,11 +40,12 @@ using dds::to_duration;
 class ControllerRun : public dds::LoopListener::Target {
  public:
   ControllerRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
-                const supervisor::ReceivedScenario& rs, const ControllerNodeOptions& options)
+                const contract::ReceivedScenario& rs, const ControllerSpec& spec,
+                const ControllerNodeOptions& options)
       : p_(p),
         listener_(listener),
         status_(status),
-        cfg_(rs.cfg),
+        cfg_(rs.basics),
         run_id_(rs.sample.run_id()),
         options_(options),
         i_(options.joint - 1) {
@@ -51,9 +54,8 @@ class ControllerRun : public dds::LoopListener::Target {
         static_cast<std::size_t>(i_) < texts.size() && !texts[static_cast<std::size_t>(i_)].empty()
             ? &texts[static_cast<std::size_t>(i_)]
             : nullptr;
-    controller_ = supervisor::build_controller(cfg_, i_, weights);
-    centralized_ = cfg_.controllers[static_cast<std::size_t>(i_)].kind ==
-                   supervisor::ControllerSpec::Kind::kComputedTorque;
+    controller_ = build_controller(cfg_, spec, i_, weights);
+    centralized_ = spec.centralized();
 
     // Its own joint's partition only: the scheme is decentralized (docs/interfaces.md).
     fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
@@ -66,7 +68,7 @@ class ControllerRun : public dds::LoopListener::Target {
                               dds::loop_reader_qos(true));
     }
     fdds::DataWriterQos command_qos = dds::loop_writer_qos();
-    if (rs.sample.mode() == "freerun") {
+    if (rs.freerun()) {
       dds::set_deadline(
           command_qos,
           3 * std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6))));
@@ -85,9 +87,9 @@ class ControllerRun : public dds::LoopListener::Target {
     checkpoint_.controller(controller_->name().substr(0, 32));
     checkpoint_.joint(static_cast<std::uint16_t>(options.joint));
     checkpoint_.run_id(run_id_);
-    for (const supervisor::FaultSpec& f : cfg_.faults.script) {
-      if (f.joint == options.joint && (f.kind == supervisor::FaultSpec::Kind::kDropCommands ||
-                                       f.kind == supervisor::FaultSpec::Kind::kDelayCommands)) {
+    for (const contract::FaultSpec& f : cfg_.fault_script) {
+      if (f.joint == options.joint && (f.kind == contract::FaultSpec::Kind::kDropCommands ||
+                                       f.kind == contract::FaultSpec::Kind::kDelayCommands)) {
         if (windows_.size() < flushed_.size()) windows_.push_back(f);
       }
     }
@@ -275,13 +277,13 @@ class ControllerRun : public dds::LoopListener::Target {
     if (centralized_ && !read_arm(k)) return;
     arm_.q[i_] = js.q();
     arm_.qdot[i_] = js.qdot();
-    supervisor::sample_reference(cfg_, k, arm_, q_d_next_);
-    const JointOutput out = controller_->step(supervisor::joint_input(k, i_, arm_, q_d_next_));
+    sample_reference(cfg_, k, arm_, q_d_next_);
+    const JointOutput out = controller_->step(joint_input(k, i_, arm_, q_d_next_));
     command_.joint(static_cast<std::uint16_t>(options_.joint));
     command_.run_id(run_id_);
     command_.step(static_cast<std::uint32_t>(k));
     // Limited here as the in-process runner limits it: the plant refuses what exceeds the limit.
-    command_.torque(supervisor::applied_torque(cfg_, out.u));
+    command_.torque(cfg_.applied_torque(out.u));
     msg::StepDiagnostics& d = command_.diagnostics();
     d.q_hat_next(out.q_hat_next);
     d.model_error(out.model_error);
@@ -295,14 +297,14 @@ class ControllerRun : public dds::LoopListener::Target {
     send_command(k);
     steps_ = k + 1;
     answered_ = true;
-    if (steps_ % cfg_.faults.checkpoint_period_steps == 0) publish_checkpoint(false);
+    if (steps_ % cfg_.checkpoint_period_steps == 0) publish_checkpoint(false);
   }
 
   // Sends command_ (for step k), unless a scripted window drops or delays it (faults.script).
   void send_command(std::uint64_t k) {
-    for (const supervisor::FaultSpec& w : windows_) {
+    for (const contract::FaultSpec& w : windows_) {
       if (k < w.step || k >= w.step + w.window_steps) continue;
-      if (w.kind == supervisor::FaultSpec::Kind::kDropCommands) return;
+      if (w.kind == contract::FaultSpec::Kind::kDropCommands) return;
       delayed_[k % delayed_.size()] = command_;  // sent when step k + delay_steps is answered
       if (k >= w.step + w.delay_steps) {
         command_writer_->write(&delayed_[(k - w.delay_steps) % delayed_.size()]);
@@ -310,8 +312,8 @@ class ControllerRun : public dds::LoopListener::Target {
       return;
     }
     // Past a delay window: what is still held goes out now, oldest first.
-    for (const supervisor::FaultSpec& w : windows_) {
-      if (w.kind != supervisor::FaultSpec::Kind::kDelayCommands || flushed_[&w - &windows_[0]] ||
+    for (const contract::FaultSpec& w : windows_) {
+      if (w.kind != contract::FaultSpec::Kind::kDelayCommands || flushed_[&w - &windows_[0]] ||
           k < w.step + w.window_steps) {
         continue;
       }
@@ -350,7 +352,7 @@ class ControllerRun : public dds::LoopListener::Target {
     checkpoint_.step(static_cast<std::uint32_t>(steps_));
     if (final) {
       if (const auto* pid = dynamic_cast<const NeuroPid*>(controller_.get())) {
-        checkpoint_.checkpoint_text(supervisor::format_weights(*pid, options_.joint, cfg_.name));
+        checkpoint_.checkpoint_text(format_weights(*pid, options_.joint, cfg_.name));
       }
     }
     checkpoint_writer_->write(&checkpoint_);
@@ -359,7 +361,7 @@ class ControllerRun : public dds::LoopListener::Target {
   dds::Participant& p_;
   dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
-  const supervisor::RunConfig& cfg_;
+  const contract::RunBasics& cfg_;
   std::uint64_t run_id_;
   ControllerNodeOptions options_;
   int i_;
@@ -373,9 +375,9 @@ class ControllerRun : public dds::LoopListener::Target {
   fdds::DataWriter* checkpoint_writer_ = nullptr;
   fdds::DataReader* store_reader_ = nullptr;
   msg::JointCheckpoint checkpoint_;
-  std::vector<supervisor::FaultSpec> windows_;  // this joint's drop/delay windows
-  std::array<bool, 64> flushed_{};              // per window: its delayed commands sent
-  std::array<msg::JointCommand, supervisor::kMaxCommandDelaySteps + 1> delayed_;
+  std::vector<contract::FaultSpec> windows_;  // this joint's drop/delay windows
+  std::array<bool, 64> flushed_{};            // per window: its delayed commands sent
+  std::array<msg::JointCommand, contract::kMaxCommandDelaySteps + 1> delayed_;
   bool answered_ = false;  // steps_ is the next step to answer
   bool plant_seen_ = false, plant_running_ = false;
   std::uint64_t plant_instance_ = 0;  // the run's plant (ParticipantStatus.instance)
@@ -399,19 +401,22 @@ int run_controller_node(const ControllerNodeOptions& options) {
   spdlog::debug(
       "{}: participant up after {:.3f} s", name,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - options.started).count());
-  supervisor::ReceivedScenario received;
+  std::optional<contract::ReceivedScenario> received;
+  ControllerSpec spec;
   try {
-    received = supervisor::wait_for_scenario(participant, options.scenario_timeout);
+    received = contract::wait_for_scenario(participant, options.scenario_timeout);
     spdlog::debug(
         "{}: scenario after {:.3f} s", name,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - options.started).count());
-    if (options.joint < 1 || options.joint > received.cfg.joint_count()) {
+    if (options.joint < 1 || options.joint > received->basics.joint_count()) {
       throw ConfigError("--joint " + std::to_string(options.joint) + ": the scenario's arm has " +
-                        std::to_string(received.cfg.joint_count()) + " joints");
+                        std::to_string(received->basics.joint_count()) + " joints");
     }
+    // This joint's part only: the scheme is decentralized.
+    spec = resolve_controller(received->source, received->basics, options.joint - 1);
   } catch (const ConfigError& e) {
     spdlog::error("{}: {}", name, e.what());
-    status.publish(msg::PARTICIPANT_FAILED, received.sample.run_id(), 0, e.what());
+    status.publish(msg::PARTICIPANT_FAILED, received ? received->sample.run_id() : 0, 0, e.what());
     status.flush();
     return 2;
   } catch (const std::runtime_error& e) {
@@ -421,13 +426,13 @@ int run_controller_node(const ControllerNodeOptions& options) {
     return 1;
   }
   try {
-    ControllerRun run(participant, listener, status, received, options);
+    ControllerRun run(participant, listener, status, *received, spec, options);
     const int rc = run.run();
     status.flush();
     return rc;
   } catch (const std::exception& e) {  // a checkpoint that does not fit, DDS refusing an entity
     spdlog::error("{}: {}", name, e.what());
-    status.publish(msg::PARTICIPANT_FAILED, received.sample.run_id(), 0, e.what());
+    status.publish(msg::PARTICIPANT_FAILED, received->sample.run_id(), 0, e.what());
     status.flush();
     return 2;
   }

@@ -1,7 +1,9 @@
 # Plant service: the pure plant core (no DDS, no threads, no I/O) and its tools.
 armloop_library(plant_core
   SOURCES arm_params.cc arm_dynamics.cc plant.cc sensor.cc command_gate.cc safe_hold.cc
+          lockstep_barrier.cc
   HEADERS arm_params.h arm_dynamics.h plant.h sensor.h command_gate.h safe_hold.h
+          lockstep_barrier.h
   PUBLIC_DEPS armloop::common)
 
 # Torque-file reading for open-loop replay (I/O: kept out of the core).
@@ -14,12 +16,18 @@ armloop_executable(armloop-plant-sim
   SOURCES plant_sim_main.cc
   DEPS plant_core plant_replay armloop::cli spdlog::spdlog)
 
+# The plant's part of the run, resolved from the scenario (run_contract/).
+armloop_library(plant_config
+  SOURCES plant_config.cc
+  HEADERS plant_config.h
+  PUBLIC_DEPS plant_core armloop::run_contract)
+
 # The plant as a DDS participant (thin adapter over plant_core; docs/architecture.md).
 armloop_library(plant_node
   SOURCES plant_node.cc loop_statistics.cc
   HEADERS plant_node.h loop_statistics.h
   PUBLIC_DEPS plant_core armloop::dds_types
-  PRIVATE_DEPS armloop::dds_runtime armloop::supervisor_dds spdlog::spdlog)
+  PRIVATE_DEPS plant_config armloop::dds_runtime armloop::run_contract_dds spdlog::spdlog)
 
 armloop_executable(armloop-plant
   SOURCES plant_main.cc

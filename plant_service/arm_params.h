@@ -31,4 +31,9 @@ struct ArmParams {
   void validate() const;
 };
 
+// Nominal inertias of the paper's arm, what its gains and brakes are designed on when a scenario
+// gives none: J = (10, 2) kg·m². J2 = m2 l2²; J1 = 10 is M11 = (m1+m2) l1² + m2 l2² + 2 m2 l1 l2
+// cos q2 at cos q2 ≈ 0.9 (M11 spans 2.5..10.5).
+inline constexpr double kPaperNominalInertia[2] = {10.0, 2.0};
+
 }  // namespace armloop::plant

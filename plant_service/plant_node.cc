@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -18,12 +19,13 @@
 #include "common/loop_listener.h"
 #include "common/stop_signal.h"
 #include "plant_service/command_gate.h"
+#include "plant_service/lockstep_barrier.h"
 #include "plant_service/loop_statistics.h"
 #include "plant_service/plant.h"
+#include "plant_service/plant_config.h"
 #include "plant_service/safe_hold.h"
 #include "plant_service/sensor.h"
-#include "supervisor/loop_parts.h"
-#include "supervisor/scenario_channel.h"
+#include "run_contract/scenario_channel.h"
 
 namespace armloop::plant {
 
@@ -55,23 +57,22 @@ std::int64_t wall_now_ns() {
 class PlantRun : public dds::LoopListener::Target {
  public:
   PlantRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
-           const supervisor::ReceivedScenario& rs, const PlantNodeOptions& options)
+           const contract::ReceivedScenario& rs, const PlantConfig& own,
+           const PlantNodeOptions& options)
       : p_(p),
         listener_(listener),
         status_(status),
-        cfg_(rs.cfg),
+        cfg_(rs.basics),
+        own_(own),
         run_id_(rs.sample.run_id()),
-        freerun_(rs.sample.mode() == "freerun"),
+        freerun_(rs.freerun()),
         options_(options),
         n_(cfg_.joint_count()),
-        plant_(cfg_.arm, cfg_.q0, cfg_.qdot0, cfg_.initial_payload_kg),
-        sensor_({cfg_.measurement.q_noise_rad, cfg_.measurement.qdot_noise_rad_s,
-                 cfg_.measurement.q_quantum_rad, cfg_.seed}),
-        hold_(cfg_.faults.safe_hold, n_, freerun_),
-        loss_timeout_(
-            cfg_.faults.lockstep_timeout_s
-                ? std::chrono::milliseconds(std::llround(*cfg_.faults.lockstep_timeout_s * 1000.0))
-                : options.hard_timeout),
+        plant_(cfg_.arm, own_.q0, own_.qdot0, own_.initial_payload_kg),
+        sensor_({own_.measurement.q_noise_rad, own_.measurement.qdot_noise_rad_s,
+                 own_.measurement.q_quantum_rad, cfg_.seed}),
+        hold_(own_.safe_hold, n_, freerun_),
+        barrier_(barrier_params(n_, options, own_)),
         stats_(cfg_.steps, n_, freerun_ ? cfg_.dt() * 1e6 : 0.0) {
     state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
                               dds::loop_writer_qos());
@@ -103,9 +104,6 @@ class PlantRun : public dds::LoopListener::Target {
     std::random_device rd;
     state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
     gate_ = std::make_unique<CommandGate>(n_, run_id_, cfg_.torque_limit, freerun_);
-    centralized_ = static_cast<int>(std::count_if(
-        cfg_.controllers.begin(), cfg_.controllers.end(),
-        [](const auto& c) { return c.kind == supervisor::ControllerSpec::Kind::kComputedTorque; }));
   }
 
   int run() {
@@ -113,7 +111,7 @@ class PlantRun : public dds::LoopListener::Target {
     const bool matched = dds::wait_until(
         [&] {
           return command_writers_matched() == n_ && joint_readers_matched() == n_ &&
-                 publication_matches(state_writer_) >= 1 + centralized_;
+                 publication_matches(state_writer_) >= cfg_.plant_state_readers;
         },
         [] { return stop_requested(); }, options_.ready_timeout);
     if (!matched) {
@@ -126,7 +124,7 @@ class PlantRun : public dds::LoopListener::Target {
                             std::to_string(joint_readers_matched()) + "/" + std::to_string(n_) +
                             ", plant-state readers " +
                             std::to_string(publication_matches(state_writer_)) + "/" +
-                            std::to_string(1 + centralized_));
+                            std::to_string(cfg_.plant_state_readers));
     }
     status_.publish(msg::PARTICIPANT_READY, run_id_);
     spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
@@ -289,7 +287,7 @@ class PlantRun : public dds::LoopListener::Target {
     while (!finished_) {
       // Wakes at the end of the run, else when the clock of the step under way may have
       // something to say (a step that started later only moves that moment later).
-      listener_.wait_for(lock, next_clock_check(Clock::now()));
+      listener_.wait_for(lock, barrier_.next_check(Clock::now()));
       if (finished_) break;
       if (stop_requested()) {
         end_run(fail("stopped at step " + std::to_string(k_)));  // no callback steps on
@@ -305,7 +303,9 @@ class PlantRun : public dds::LoopListener::Target {
     if (finished_) return;
     for (int channel = 1; channel <= n_; ++channel) {
       if (command_readers_[static_cast<std::size_t>(channel - 1)] == reader) {
-        take_commands_of(channel, k_, have_);
+        std::uint32_t answered = 0;
+        take_commands_of(channel, k_, answered);
+        barrier_.answered_joints(answered);
         break;
       }
     }
@@ -315,7 +315,7 @@ class PlantRun : public dds::LoopListener::Target {
   // Starts step k_: events due, the others' status, state k_ out; what it waits for. False if
   // the run must end (result_ says how).
   bool begin_step() {
-    step_start_ = Clock::now();
+    const Clock::time_point start = Clock::now();
     drain_events();
     apply_events(k_);
     // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
@@ -328,17 +328,14 @@ class PlantRun : public dds::LoopListener::Target {
     }
     publish_step(k_);
     // Wait for every joint that is live, or lost with its controller back (rejoining).
-    expected_ = (all_joints() & ~hold_.lost_mask()) | rejoining_;
-    have_ = 0;
-    republished_ = step_start_;
-    warned_ = false;
+    barrier_.begin_step(k_, hold_.lost_mask(), start);
     return true;
   }
 
   // Completes every step whose expected commands are in (several if every joint is lost).
   void progress() {
-    while (!finished_ && (have_ & expected_) == expected_) {
-      rejoining_ &= ~have_;
+    while (!finished_ && barrier_.complete()) {
+      barrier_.finish_step();
       advance(k_);
       stats_.add_step(Clock::now());
       if (stats_.window_due()) publish_statistics(false);
@@ -356,56 +353,50 @@ class PlantRun : public dds::LoopListener::Target {
     listener_.notify();
   }
 
-  // The main thread's look at the clock of step k_ (the lock held): the soft warning, the loss
-  // of a joint that does not answer in time, a rejoining controller's resend.
+  // The main thread's look at the clock of step k_ (the lock held): what the barrier decided
+  // (lockstep_barrier.h) carried out: the end of the run, the loss of a joint that does not
+  // answer in time, a rejoining controller's resend, the soft warning.
   void check_step_clock(Clock::time_point now) {
-    const auto waited = now - step_start_;
-    if (waited > loss_timeout_) {
-      const std::uint32_t missing = expected_ & ~have_;
-      if (cfg_.faults.safe_hold.end_run_on_loss) {
-        end_run(fail("no command from joint " + joints_of(missing) + " for step " +
-                     std::to_string(k_) + " within " + std::to_string(loss_timeout_.count()) +
+    const BarrierActions a = barrier_.check_clock(now);
+    if (a.loss_timeout) {
+      if (a.end_run) {
+        end_run(fail("no command from joint " + joints_of(a.missing) + " for step " +
+                     std::to_string(k_) + " within " +
+                     std::to_string(barrier_.params().loss_timeout.count()) +
                      " ms (faults.on_loss: end)"));
         return;
       }
       for (int i = 0; i < n_; ++i) {
-        if (!(missing & (1u << i))) continue;
-        if (rejoining_ & (1u << i)) {
+        if (!(a.missing & (1u << i))) continue;
+        if (a.late_rejoiners & (1u << i)) {
           spdlog::warn("plant: joint {}: its restarted controller did not answer step {}", i + 1,
                        k_);
         } else {
           hold_.lose(i, k_);
         }
       }
-      rejoining_ &= ~missing;
-      expected_ &= have_;  // the step goes on without them
-      progress();
+      progress();  // the step goes on without them
       return;
     }
-    // A restarted controller may have matched after state k went out: send it again.
-    if (rejoining_ && now - republished_ > std::chrono::milliseconds(20)) {
-      republish_joint_states(rejoining_ & ~have_);
-      republished_ = now;
-    }
-    if (!warned_ && waited > options_.soft_timeout) {
-      warned_ = true;
+    if (a.resend != 0) republish_joint_states(a.resend);
+    if (a.soft_timeout) {
       stats_.add_soft_timeout();
       spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
                    options_.soft_timeout.count());
     }
   }
 
-  // How long until check_step_clock may act: the step's soft warning or loss, a rejoining
-  // controller's resend; at most 50 ms (the stop signal).
-  Clock::duration next_clock_check(Clock::time_point now) const {
-    Clock::time_point next = now + std::chrono::milliseconds(50);
-    next = std::min(next, step_start_ + loss_timeout_);
-    if (!warned_) next = std::min(next, step_start_ + options_.soft_timeout);
-    if (rejoining_) next = std::min(next, republished_ + std::chrono::milliseconds(20));
-    return std::max(next - now, Clock::duration(std::chrono::microseconds(100)));
+  static LockstepBarrierParams barrier_params(int n, const PlantNodeOptions& o,
+                                              const PlantConfig& own) {
+    LockstepBarrierParams p;
+    p.joints = n;
+    p.soft_timeout = o.soft_timeout;
+    p.loss_timeout = own.lockstep_timeout_s
+                         ? std::chrono::milliseconds(std::llround(*own.lockstep_timeout_s * 1000.0))
+                         : o.hard_timeout;
+    p.end_run_on_loss = own.safe_hold.end_run_on_loss;
+    return p;
   }
-
-  std::uint32_t all_joints() const { return n_ >= 32 ? ~0u : (1u << n_) - 1u; }
 
   // Safe hold and the RK4 step: the torque for [t_k, t_k+1) per joint (safe_hold.h), logged
   // when a joint changes mode; a lost joint's ownership is released for its next controller.
@@ -423,11 +414,11 @@ class PlantRun : public dds::LoopListener::Target {
           gate_->release(i + 1);
           spdlog::warn("plant: joint {} lost at step {} (newest command for step {}): {} applied",
                        i + 1, k, hold_.last_command_step(i),
-                       fallback_name(cfg_.faults.safe_hold.fallback));
+                       fallback_name(own_.safe_hold.fallback));
           break;
         case JointMode::kHandover:
           spdlog::warn("plant: joint {}: controller back at step {}, ramping over {} steps", i + 1,
-                       k, cfg_.faults.safe_hold.ramp_steps);
+                       k, own_.safe_hold.ramp_steps);
           break;
         case JointMode::kLive:
           spdlog::info("plant: joint {}: controller in charge again from step {}", i + 1, k);
@@ -475,7 +466,7 @@ class PlantRun : public dds::LoopListener::Target {
   std::string watch_peers() {
     // The recorder's PlantState reader gone (unmatched: its participant's lease ran out) is the
     // supervisor gone as well, whichever of the two Fast DDS reports first.
-    if (publication_matches(state_writer_) < 1 + centralized_) {
+    if (publication_matches(state_writer_) < cfg_.plant_state_readers) {
       return "the supervisor vanished at step " + std::to_string(k_) +
              " (its state reader is gone): run ended (a real drive would brake here)";
     }
@@ -492,7 +483,7 @@ class PlantRun : public dds::LoopListener::Target {
       if (who.rfind("controller-", 0) == 0 && peer_.state() == msg::PARTICIPANT_READY) {
         const int j = std::atoi(who.c_str() + 11) - 1;
         if (j >= 0 && j < n_ && hold_.mode(j) == JointMode::kLost) {
-          rejoining_ |= 1u << j;
+          barrier_.rejoin(j);
           spdlog::info("plant: step {}: controller of joint {} is back (pid {})", k_, j + 1,
                        peer_.pid());
         }
@@ -555,7 +546,8 @@ class PlantRun : public dds::LoopListener::Target {
   dds::Participant& p_;
   dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
-  const supervisor::RunConfig& cfg_;
+  const contract::RunBasics& cfg_;
+  const PlantConfig& own_;  // the plant's part of the run
   std::uint64_t run_id_;
   bool freerun_;
   PlantNodeOptions options_;
@@ -563,8 +555,7 @@ class PlantRun : public dds::LoopListener::Target {
   Plant plant_;
   Sensor sensor_;
   SafeHold hold_;
-  std::chrono::milliseconds loss_timeout_;  // lockstep: a joint this late is lost
-  std::uint32_t rejoining_ = 0;             // lockstep: lost joints whose controller is back
+  LockstepBarrier barrier_;  // lockstep: which joints step k_ awaits, and its clock
   LoopStatisticsAccumulator stats_;
   bool recorder_drop_warned_ = false;
   fdds::DataWriter* state_writer_ = nullptr;
@@ -576,16 +567,12 @@ class PlantRun : public dds::LoopListener::Target {
   msg::ParticipantStatus peer_;
   std::unique_ptr<dds::StatusWatch> status_watch_;
   dds::StatusWatch::Gone gone_;
-  int centralized_ = 0;
   bool started_ = false;
   bool joined_late_ = false;
   std::vector<msg::ScenarioEvent> pending_;
   std::uint64_t k_ = 0;
-  // Lockstep, the step under way (the listener's lock held for all of these):
-  Clock::time_point step_start_, republished_;
-  std::uint32_t expected_ = 0, have_ = 0;  // joints waited for, joints that answered
-  bool warned_ = false;                    // the soft timeout said for this step
-  bool finished_ = false;                  // the run ended (result_: 0, or fail's)
+  // Lockstep (the listener's lock held for these and barrier_):
+  bool finished_ = false;  // the run ended (result_: 0, or fail's)
   int result_ = 0;
   JointVector q_meas_, qdot_meas_, tau_;
   std::int64_t published_ns_ = 0;
@@ -601,9 +588,11 @@ int run_plant_node(const PlantNodeOptions& options) {
   dds::LoopListener listener;  // outlives the participant's readers (loop_listener.h)
   dds::Participant participant(options.domain, options.profile, "armloop-plant");
   dds::StatusPublisher status(participant, "plant");
-  supervisor::ReceivedScenario received;
+  std::optional<contract::ReceivedScenario> received;
+  PlantConfig own;
   try {
-    received = supervisor::wait_for_scenario(participant, options.scenario_timeout);
+    received = contract::wait_for_scenario(participant, options.scenario_timeout);
+    own = resolve_plant_config(received->source, received->basics);
   } catch (const ConfigError& e) {
     spdlog::error("plant: {}", e.what());
     status.publish(msg::PARTICIPANT_FAILED, 0, 0, e.what());
@@ -615,8 +604,9 @@ int run_plant_node(const PlantNodeOptions& options) {
     status.flush();
     return 1;
   }
-  spdlog::info("plant: scenario '{}' (run {:016x})", received.cfg.name, received.sample.run_id());
-  PlantRun run(participant, listener, status, received, options);
+  spdlog::info("plant: scenario '{}' (run {:016x})", received->basics.name,
+               received->sample.run_id());
+  PlantRun run(participant, listener, status, *received, own, options);
   const int rc = run.run();
   status.flush();
   return rc;

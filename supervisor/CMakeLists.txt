@@ -1,19 +1,19 @@
 # Supervisor: scenarios, the in-process runner, metrics, records, figures, the launcher.
 
-# Pure core: scenario resolution, reference, runner, metrics (no I/O, no DDS, no threads).
+# Pure core: the whole run's configuration, the in-process runner, the recorder, metrics (no I/O,
+# no DDS entities, no threads; the recorder takes the DDS message types as plain values).
 armloop_library(supervisor_core
-  SOURCES reference.cc run_config.cc controller_factory.cc inprocess_runner.cc metrics.cc
-          loop_parts.cc fault_report.cc
-  HEADERS reference.h run_config.h controller_factory.h inprocess_runner.h metrics.h run_record.h
-          loop_parts.h fault_report.h
-  PUBLIC_DEPS armloop::controller_core armloop::plant_core armloop::proto_types)
+  SOURCES run_config.cc inprocess_runner.cc metrics.cc record_row.cc step_recorder.cc
+          fault_report.cc
+  HEADERS run_config.h inprocess_runner.h metrics.h run_record.h record_row.h step_recorder.h
+          fault_report.h
+  PUBLIC_DEPS armloop::controller_config armloop::plant_config armloop::run_contract
+              armloop::dds_types)
 
-# Files: scenario loading (textproto with file:line errors), run directories, weight checkpoints.
+# Files: run directories, reports, record diffs, sweeps.
 armloop_library(supervisor_io
-  SOURCES scenario_loader.cc run_writer.cc weights_io.cc controller_setup.cc run_report.cc
-          record_diff.cc sweep.cc
-  HEADERS scenario_loader.h run_writer.h weights_io.h controller_setup.h run_report.h
-          record_diff.h sweep.h
+  SOURCES run_writer.cc run_report.cc record_diff.cc sweep.cc
+  HEADERS run_writer.h run_report.h record_diff.h sweep.h
   PUBLIC_DEPS supervisor_core
   PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog Threads::Threads)
 target_compile_definitions(supervisor_io PRIVATE
@@ -28,10 +28,10 @@ target_compile_definitions(armloop PRIVATE
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
 
-# The scenario channel shared by the DDS services (plant, controllers, supervisor).
+# The supervisor as a DDS participant: publishes the scenario and events, records every step.
 armloop_library(supervisor_dds
-  SOURCES scenario_channel.cc supervisor_node.cc
-  HEADERS scenario_channel.h supervisor_node.h
+  SOURCES supervisor_node.cc
+  HEADERS supervisor_node.h
   PUBLIC_DEPS supervisor_io armloop::dds_runtime
   PRIVATE_DEPS spdlog::spdlog)
 

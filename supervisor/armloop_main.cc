@@ -23,16 +23,16 @@
 #include "common/cli.h"
 #include "common/errors.h"
 #include "common/stop_signal.h"
+#include "controller_service/controller_setup.h"
 #include "controller_service/neuro_pid.h"
-#include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/launcher.h"
 #include "supervisor/metrics.h"
 #include "supervisor/monitor.h"
 #include "supervisor/record_diff.h"
+#include "supervisor/run_config.h"
 #include "supervisor/run_report.h"
 #include "supervisor/run_writer.h"
-#include "supervisor/scenario_loader.h"
 #include "supervisor/sweep.h"
 
 namespace {
@@ -53,17 +53,17 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
 
   supervisor::ControllerSet controllers;
   try {
-    controllers = supervisor::build_controllers(cfg);
+    controllers = controller::build_controllers(cfg, cfg.controllers);
   } catch (const std::exception& e) {
     std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
     return cli::kExitUsage;
   }
 
-  if (!cfg.faults.script.empty()) {
+  if (!cfg.fault_script.empty()) {
     spdlog::warn(
         "{}: faults.script ({} faults) applies to distributed runs only (there are no "
         "processes to kill in-process): ignored",
-        scenario_path, cfg.faults.script.size());
+        scenario_path, cfg.fault_script.size());
   }
   supervisor::RunRecord record;
   supervisor::InProcessOptions options;
@@ -85,8 +85,9 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   try {
     supervisor::write_run(out_dir, cfg, mode, record, metrics, timing);
     for (int i = 0; i < cfg.joint_count(); ++i) {
-      const std::string saved = supervisor::save_controller_weights(
-          cfg, i, *controllers[static_cast<std::size_t>(i)], out_dir);
+      const std::string saved = controller::save_controller_weights(
+          cfg.name, cfg.controllers[static_cast<std::size_t>(i)], i,
+          *controllers[static_cast<std::size_t>(i)], out_dir);
       if (!saved.empty()) spdlog::info("joint {}: weights saved to {}", i + 1, saved);
     }
   } catch (const InputError& e) {

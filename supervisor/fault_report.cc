@@ -27,7 +27,7 @@ std::vector<FaultEntry> fault_entries(const RunConfig& cfg, const RunRecord& rec
       f.lost_step = e.step;
       f.last_command_step = static_cast<std::uint64_t>(e.value);
       f.scripted =
-          std::any_of(cfg.faults.script.begin(), cfg.faults.script.end(), [&](const FaultSpec& s) {
+          std::any_of(cfg.fault_script.begin(), cfg.fault_script.end(), [&](const FaultSpec& s) {
             return s.joint == e.joint && s.step <= e.step &&
                    s.kind != FaultSpec::Kind::kCorruptCommands;
           });

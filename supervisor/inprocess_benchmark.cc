@@ -21,13 +21,14 @@
 #include <new>
 #include <string>
 
+#include "controller_service/controller_setup.h"
+#include "controller_service/joint_inputs.h"
 #include "controller_service/neuro_pid.h"
 #include "plant_service/plant.h"
 #include "plant_service/sensor.h"
-#include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
-#include "supervisor/loop_parts.h"
-#include "supervisor/scenario_loader.h"
+#include "supervisor/record_row.h"
+#include "supervisor/run_config.h"
 
 namespace {
 
@@ -72,7 +73,7 @@ void report_allocations(benchmark::State& st, std::uint64_t before, double steps
 
 void PlantStep(benchmark::State& st) {
   const sup::RunConfig cfg = sup::load_scenario(kPayloadScenario);
-  armloop::plant::Plant plant(cfg.arm, cfg.q0, cfg.qdot0, cfg.initial_payload_kg);
+  armloop::plant::Plant plant(cfg.arm, cfg.plant.q0, cfg.plant.qdot0, cfg.plant.initial_payload_kg);
   JointVector tau(cfg.joint_count());
   tau << 30.0, 5.0;
   const std::uint64_t before = g_allocations.load();
@@ -108,11 +109,12 @@ void ControllerStep(benchmark::State& st) {
 
 void ClosedLoopStep(benchmark::State& st) {
   const sup::RunConfig cfg = sup::load_scenario(kPayloadScenario);
-  sup::ControllerSet controllers = sup::build_controllers(cfg);
+  sup::ControllerSet controllers = armloop::controller::build_controllers(cfg, cfg.controllers);
   const int n = cfg.joint_count();
-  armloop::plant::Plant plant(cfg.arm, cfg.q0, cfg.qdot0, cfg.initial_payload_kg);
-  armloop::plant::Sensor sensor({cfg.measurement.q_noise_rad, cfg.measurement.qdot_noise_rad_s,
-                                 cfg.measurement.q_quantum_rad, cfg.seed});
+  armloop::plant::Plant plant(cfg.arm, cfg.plant.q0, cfg.plant.qdot0, cfg.plant.initial_payload_kg);
+  armloop::plant::Sensor sensor({cfg.plant.measurement.q_noise_rad,
+                                 cfg.plant.measurement.qdot_noise_rad_s,
+                                 cfg.plant.measurement.q_quantum_rad, cfg.seed});
   ctl::ArmSignals arm;
   JointVector q_d_next, tau(n);
   std::uint64_t k = 0;
@@ -122,11 +124,11 @@ void ClosedLoopStep(benchmark::State& st) {
     const std::uint64_t ks = k++ % cfg.steps;
     const armloop::plant::PlantState& s = plant.state();
     sensor.measure(s.q, s.qdot, arm.q, arm.qdot);
-    sup::sample_reference(cfg, ks, arm, q_d_next);
+    armloop::controller::sample_reference(cfg, ks, arm, q_d_next);
     for (int i = 0; i < n; ++i) {
-      const ctl::JointOutput out =
-          controllers[static_cast<std::size_t>(i)]->step(sup::joint_input(ks, i, arm, q_d_next));
-      tau[i] = sup::applied_torque(cfg, out.u);
+      const ctl::JointOutput out = controllers[static_cast<std::size_t>(i)]->step(
+          armloop::controller::joint_input(ks, i, arm, q_d_next));
+      tau[i] = cfg.applied_torque(out.u);
     }
     plant.step(tau);
   }
@@ -141,7 +143,7 @@ void PayloadScenario(benchmark::State& st) {
   std::uint64_t allocations = 0;
   for (auto _ : st) {
     st.PauseTiming();
-    sup::ControllerSet controllers = sup::build_controllers(cfg);
+    sup::ControllerSet controllers = armloop::controller::build_controllers(cfg, cfg.controllers);
     st.ResumeTiming();
     const std::uint64_t before = g_allocations.load();
     sup::run_inprocess(cfg, controllers, record, options);

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "supervisor/loop_parts.h"
+#include "controller_service/joint_inputs.h"
+#include "supervisor/record_row.h"
 
 #include "plant_service/plant.h"
 #include "plant_service/sensor.h"
@@ -14,9 +15,9 @@ void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& 
                    const InProcessOptions& options) {
   const int n = cfg.joint_count();
   const double dt = cfg.dt();
-  plant::Plant plant(cfg.arm, cfg.q0, cfg.qdot0, cfg.initial_payload_kg);
-  plant::Sensor sensor({cfg.measurement.q_noise_rad, cfg.measurement.qdot_noise_rad_s,
-                        cfg.measurement.q_quantum_rad, cfg.seed});
+  plant::Plant plant(cfg.arm, cfg.plant.q0, cfg.plant.qdot0, cfg.plant.initial_payload_kg);
+  plant::Sensor sensor({cfg.plant.measurement.q_noise_rad, cfg.plant.measurement.qdot_noise_rad_s,
+                        cfg.plant.measurement.q_quantum_rad, cfg.seed});
 
   record = RunRecord{};
   record.joint_count = n;
@@ -32,20 +33,20 @@ void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& 
 
   for (std::uint64_t k = 0; k < cfg.steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    while (next_event < cfg.events.size() && cfg.events[next_event].step == k) {
-      const EventSpec& e = cfg.events[next_event++];
+    while (next_event < cfg.plant.events.size() && cfg.plant.events[next_event].step == k) {
+      const EventSpec& e = cfg.plant.events[next_event++];
       if (e.kind == EventSpec::Kind::kPayload) plant.set_payload(e.value);
       record.events.push_back({k, t, "payload", e.value, 0});
     }
     const plant::PlantState& state = plant.state();
     sensor.measure(state.q, state.qdot, arm.q, arm.qdot);
-    sample_reference(cfg, k, arm, q_d_next);
+    controller::sample_reference(cfg, k, arm, q_d_next);
 
     record.steps.push_back({k, t, state.payload_kg});
     for (int i = 0; i < n; ++i) {
-      const controller::JointOutput out =
-          controllers[static_cast<std::size_t>(i)]->step(joint_input(k, i, arm, q_d_next));
-      tau[i] = applied_torque(cfg, out.u);
+      const controller::JointOutput out = controllers[static_cast<std::size_t>(i)]->step(
+          controller::joint_input(k, i, arm, q_d_next));
+      tau[i] = cfg.applied_torque(out.u);
       record.joints.push_back(
           joint_row(state.q[i], state.qdot[i], arm.q[i], arm.qdot[i], arm.q_d[i], tau[i], out));
     }

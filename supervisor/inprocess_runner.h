@@ -11,13 +11,14 @@
 #include <memory>
 #include <vector>
 
+#include "controller_service/controller_setup.h"
 #include "controller_service/joint_controller.h"
 #include "supervisor/run_config.h"
 #include "supervisor/run_record.h"
 
 namespace armloop::supervisor {
 
-using ControllerSet = std::vector<std::unique_ptr<controller::JointController>>;
+using controller::ControllerSet;
 
 struct InProcessOptions {
   bool true_sensitivity = true;                      // the finite-difference diagnostic

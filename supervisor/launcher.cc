@@ -18,8 +18,8 @@
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
 #include "common/stop_signal.h"
-#include "supervisor/controller_setup.h"
-#include "supervisor/scenario_loader.h"
+#include "controller_service/controller_setup.h"
+#include "supervisor/run_config.h"
 
 extern char** environ;
 
@@ -75,7 +75,7 @@ Child spawn(const std::string& name, const std::vector<std::string>& args) {
 class FaultScript {
  public:
   FaultScript(const RunConfig& cfg, const LaunchOptions& o) : cfg_(cfg), o_(o) {
-    for (const FaultSpec& f : cfg.faults.script) {
+    for (const FaultSpec& f : cfg.fault_script) {
       if (f.kind == FaultSpec::Kind::kKillController ||
           f.kind == FaultSpec::Kind::kCorruptCommands) {
         pending_.push_back(f);
@@ -248,9 +248,10 @@ int launch_distributed(const LaunchOptions& o) {
   int joints = 0;
   RunConfig cfg;
   try {
-    cfg = parse_scenario(read_scenario_text(o.scenario_path), o.scenario_path, o.seed);
-    read_checkpoints(cfg, o.scenario_path);  // a missing checkpoint: nothing started
-    dds::profile_file(o.profile);            // an unknown profile: one message, nothing started
+    cfg = parse_scenario(contract::read_scenario_text(o.scenario_path), o.scenario_path, o.seed);
+    controller::read_checkpoints(cfg.controllers,
+                                 o.scenario_path);  // a missing checkpoint: nothing started
+    dds::profile_file(o.profile);  // an unknown profile: one message, nothing started
     joints = cfg.joint_count();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop run: %s\n", e.what());

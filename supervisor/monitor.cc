@@ -15,9 +15,10 @@
 #include "common/dds_topics.h"
 #include "common/errors.h"
 #include "common/stop_signal.h"
+#include "controller_service/joint_inputs.h"
 #include "idl/armloopPubSubTypes.h"
-#include "supervisor/loop_parts.h"
-#include "supervisor/scenario_loader.h"
+#include "supervisor/record_row.h"
+#include "supervisor/run_config.h"
 
 namespace armloop::supervisor {
 
@@ -274,7 +275,7 @@ int top_command(const MonitorOptions& o) {
         topics[dds::kPlantStateTopic].add(0, ps.step());
         hold_mask = ps.safe_hold_mask();
         if (cfg && ps.run_id() == scenario->run_id() && ps.joint_count() == cfg->joint_count()) {
-          sample_reference(*cfg, ps.step(), arm, q_d_next);
+          controller::sample_reference(*cfg, ps.step(), arm, q_d_next);
           for (int j = 0; j < cfg->joint_count(); ++j) {
             joints[j + 1].error = ps.q_true()[static_cast<std::size_t>(j)] - arm.q_d[j];
             joints[j + 1].have_state = true;

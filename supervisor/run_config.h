@@ -1,6 +1,8 @@
-// A scenario resolved into typed, validated run parameters: every default applied, every value
-// checked. Built from the protobuf Scenario (idl/scenario.proto) by resolve_scenario(); the
-// in-process runner and (later) the distributed services take only this.
+// A whole run's configuration, as the supervisor and the in-process runner see it: the basics
+// every process agrees on (run_contract/run_basics.h), the plant's part
+// (plant_service/plant_config.h), every joint's controller (controller_service/controller_config.h)
+// and the supervisor's own metrics parameters. Each part is resolved by the same code its service
+// runs, so a distributed run and an in-process one resolve one scenario identically.
 #pragma once
 
 #include <cstdint>
@@ -9,102 +11,38 @@
 #include <string>
 #include <vector>
 
-#include "common/joint_vector.h"
-#include "controller_service/neuro_pid_params.h"
-#include "controller_service/pid_gains.h"
+#include "controller_service/controller_config.h"
 #include "idl/scenario.pb.h"
-#include "plant_service/arm_params.h"
-#include "plant_service/safe_hold.h"
-#include "supervisor/reference.h"
+#include "plant_service/plant_config.h"
+#include "run_contract/run_basics.h"
+#include "run_contract/scenario_file.h"
 
 namespace armloop::supervisor {
 
-struct EventSpec {
-  enum class Kind { kPayload };
-  std::uint64_t step = 0;  // applies at the start of this step
-  double t_s = 0.0;        // as written in the scenario
-  Kind kind = Kind::kPayload;
-  double value = 0.0;  // payload [kg]
-};
+using contract::FaultSpec;
+using controller::ControllerSpec;
+using plant::EventSpec;
 
-struct ControllerSpec {
-  enum class Kind { kFixedPid, kNeuroPid, kComputedTorque };
-  Kind kind = Kind::kFixedPid;
-  controller::PidGains gains = controller::PidGains::Zero();  // fixed_pid, or neuro's K0
-  controller::NeuroPidParams neuro;                           // kNeuroPid
-  double ct_omega = 20.0;                                     // kComputedTorque
-  double ct_nominal_payload = 0.0;
-  std::string load_weights;   // absolute path or empty
-  std::string save_weights;   // absolute path or empty
-  std::string label() const;  // "neuro_pid/paper", "fixed_pid", "computed_torque"
-};
+struct RunConfig : contract::RunBasics {
+  plant::PlantConfig plant;
+  std::vector<controller::ControllerSpec> controllers;  // one per joint
+  double transient_s = 0.5;                             // metrics after the transient [s]
+  double settle_band_rad = 0.01;  // settling: |e| stays within this band [rad]
 
-struct MeasurementSpec {
-  double q_noise_rad = 0.0;
-  double qdot_noise_rad_s = 0.0;
-  double q_quantum_rad = 0.0;
-  bool any() const { return q_noise_rad > 0 || qdot_noise_rad_s > 0 || q_quantum_rad > 0; }
-};
-
-// delay_commands holds at most this many steps of commands (a fixed ring in the controller).
-inline constexpr std::uint64_t kMaxCommandDelaySteps = 256;
-
-// A scripted fault (scenario `faults.script`), resolved to steps.
-struct FaultSpec {
-  enum class Kind { kKillController, kDropCommands, kDelayCommands, kCorruptCommands };
-  Kind kind = Kind::kKillController;
-  std::uint64_t step = 0;  // when it happens: round(t_s / dt)
-  double t_s = 0.0;
-  int joint = 1;                          // 1-based
-  std::optional<double> restart_after_s;  // kill: restart after this long (none: never)
-  std::uint64_t window_steps = 0;         // drop/delay: the window's length
-  std::uint64_t delay_steps = 0;          // delay: how many steps late each command goes
-  std::uint32_t count = 0;                // corrupt: how many bad commands
-  const char* name() const;               // "kill_controller", "drop_commands", ...
-};
-
-// What the plant does on a lost joint, and what is scripted (docs/faults.md).
-struct FaultConfig {
-  plant::SafeHoldParams safe_hold;              // fallback, damping, detection, ramp
-  std::optional<double> lockstep_timeout_s;     // else the plant's --hard-timeout
-  std::uint64_t checkpoint_period_steps = 250;  // 0.5 s at dt = 2 ms
-  std::vector<FaultSpec> script;                // sorted by step
-  // True when a controller may be killed: the supervisor then takes a lost controller as a
-  // fault to record, not a failed run.
-  bool tolerates_loss() const { return !safe_hold.end_run_on_loss; }
-};
-
-struct RunConfig {
-  std::string name;
-  std::string description;
-  plant::ArmParams arm;
-  double initial_payload_kg = 0.0;
-  Reference reference{{}};
-  JointVector q0, qdot0;
-  std::uint64_t steps = 0;
-  std::vector<EventSpec> events;            // sorted by step
-  std::vector<ControllerSpec> controllers;  // one per joint
-  std::uint64_t seed = 0;
-  double transient_s = 0.5;
-  double settle_band_rad = 0.01;
-  std::optional<double> torque_limit;
-  MeasurementSpec measurement;
-  FaultConfig faults;
-
-  int joint_count() const { return arm.joint_count(); }
-  double dt() const { return arm.dt; }
   std::string controller_label() const;  // one label, or "a,b" when joints differ
 };
 
-// Names the place of a field in the scenario file for error messages: "file:line: path".
-// `path` is the field path as written ("controller[1].neuro_pid.alpha_u").
-using Locator =
-    std::function<std::string(const google::protobuf::Message& parent, const std::string& field,
-                              int index, const std::string& path)>;
+// Resolves every part and validates. Throws ConfigError "file:line: path: reason".
+RunConfig resolve_run_config(const contract::ScenarioSource& source);
 
-// Resolves and validates. Relative weight paths are taken relative to `base_dir`. Throws
-// ConfigError "file:line: path: reason" (the locator supplies "file:line").
-RunConfig resolve_scenario(const scenario::Scenario& s, const std::string& base_dir,
-                           const Locator& where);
+// Reads and resolves a scenario file. seed: when set, replaces the file's seed (initial weights,
+// measurement noise): what `armloop run --seed` uses for seed studies without editing the file.
+RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> seed = std::nullopt);
+// The same from the file's text (as the supervisor ships it over DDS); `path` is where it was read
+// from: it names the file in messages and anchors relative weight paths.
+// `edit`, when given, changes the parsed scenario before it is resolved (a sweep's grid point).
+RunConfig parse_scenario(const std::string& text, const std::string& path,
+                         std::optional<std::uint64_t> seed = std::nullopt,
+                         const std::function<void(scenario::Scenario&)>& edit = nullptr);
 
 }  // namespace armloop::supervisor

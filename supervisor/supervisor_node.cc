@@ -18,15 +18,14 @@
 #include "common/dds_topics.h"
 #include "common/errors.h"
 #include "common/stop_signal.h"
-#include "plant_service/command_gate.h"
-#include "supervisor/controller_setup.h"
+#include "controller_service/controller_setup.h"
+#include "controller_service/weights_io.h"
 #include "supervisor/fault_report.h"
-#include "supervisor/loop_parts.h"
 #include "supervisor/metrics.h"
+#include "supervisor/run_config.h"
 #include "supervisor/run_report.h"
 #include "supervisor/run_writer.h"
-#include "supervisor/scenario_loader.h"
-#include "supervisor/weights_io.h"
+#include "supervisor/step_recorder.h"
 
 namespace armloop::supervisor {
 
@@ -45,16 +44,6 @@ struct PeerStatus {
   bool vanished = false;  // its writer lost liveliness (the process is gone)
 };
 
-// What arrived for one step, beside the record's rows: PlantState is 750 bytes for any n (16
-// joints' arrays), so the samples go straight into the record's rows (n per step) as they arrive,
-// and nothing is kept twice (docs/performance.md: footprint).
-struct StepSamples {
-  bool has_state = false;
-  double payload_mass = 0;                          // PlantState.payload_mass [kg]
-  std::uint32_t safe_hold_mask = 0, lost_mask = 0;  // PlantState's, as of state k
-  std::uint32_t command_mask = 0;                   // bit j: joint j+1's command arrived
-};
-
 class SupervisorRun {
  public:
   SupervisorRun(const SupervisorOptions& o, RunConfig cfg, std::string scenario_text,
@@ -69,7 +58,14 @@ class SupervisorRun {
     std::random_device rd;
     run_id_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^
               static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
-    gate_ = plant::CommandGate(n_, run_id_, cfg_.torque_limit, true);
+    RecorderSpec spec;
+    spec.steps = cfg_.steps;
+    spec.joints = n_;
+    spec.dt = cfg_.dt();
+    spec.loss_after_steps = cfg_.plant.safe_hold.loss_after_steps;
+    spec.torque_limit = cfg_.torque_limit;
+    spec.run_id = run_id_;
+    recorder_ = std::make_unique<StepRecorder>(spec);  // every step's storage, allocated once
     scenario_writer_ = p_.writer(p_.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic),
                                  dds::durable_writer_qos());
     event_writer_ = p_.writer(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
@@ -87,14 +83,6 @@ class SupervisorRun {
                               dds::durable_writer_qos());
     stats_reader_ = p_.reader(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                               dds::loop_reader_qos(true));
-    // Every step's samples, allocated once: state 0..N (N carries the last torque). A row
-    // starts as "nothing arrived": no diagnostics (NaN, as JointOutput's defaults), no torque.
-    steps_.resize(cfg_.steps + 1);
-    rows_.assign(cfg_.steps * static_cast<std::size_t>(n_),
-                 joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{}));
-    last_command_steps_.resize((cfg_.steps + 1) * static_cast<std::size_t>(n_));
-    command_torques_.resize(cfg_.steps * static_cast<std::size_t>(n_));
-    guard_events_.assign(static_cast<std::size_t>(n_), {0, 0});
   }
 
   int run() {
@@ -147,7 +135,7 @@ class SupervisorRun {
   // The scenario's events, each with its effective step, then the start (same writer, reliable,
   // in order: the plant holds every event before it sees the start).
   void publish_events() {
-    for (const EventSpec& e : cfg_.events) {
+    for (const EventSpec& e : cfg_.plant.events) {
       publish_event(msg::EVENT_PAYLOAD_MASS, e.step, e.value);
       events_.push_back({e.step, static_cast<double>(e.step) * cfg_.dt(), "payload", e.value, 0});
     }
@@ -191,7 +179,7 @@ class SupervisorRun {
   // plant contains and the record shows, not the end of the run.
   std::string peer_problem() const {
     for (int i = 0; i <= n_; ++i) {
-      if (i > 0 && running_ && cfg_.faults.tolerates_loss()) continue;
+      if (i > 0 && running_ && cfg_.plant.tolerates_loss()) continue;
       const auto it = peers_.find(who(i));
       if (it == peers_.end()) continue;
       const PeerStatus& p = it->second;
@@ -244,71 +232,21 @@ class SupervisorRun {
     return false;
   }
 
-  // Drains the loop readers into the step arrays; true if anything arrived.
+  // Drains the loop readers into the recorder (step_recorder.h); true if anything arrived.
   bool drain() {
     bool any = false;
     while (dds::take_valid(state_reader_, state_)) {
       any = true;
-      if (state_.run_id() != run_id_ || state_.step() > cfg_.steps) continue;
-      StepSamples& s = steps_[state_.step()];
-      s.has_state = true;
-      s.payload_mass = state_.payload_mass();
-      s.safe_hold_mask = state_.safe_hold_mask();
-      s.lost_mask = state_.lost_mask();
-      const std::uint64_t k = state_.step();
-      for (int j = 0; j < n_; ++j) {
-        const auto u = static_cast<std::size_t>(j);
-        if (k < cfg_.steps) {
-          JointRow& row = rows_[slot(k, j)];
-          row.q = state_.q_true()[u];
-          row.qdot = state_.qdot_true()[u];
-          row.q_meas = state_.q()[u];
-          row.qdot_meas = state_.qdot()[u];
-        }
-        // State k reports the torque the plant applied over step k - 1.
-        if (k > 0) rows_[slot(k - 1, j)].u = state_.torque_prev()[u];
-        last_command_steps_[slot(k, j)] = state_.last_command_step()[u];
-        // As the plant does: a lost joint's next writer may own it.
-        if (state_.lost_mask() & (1u << j)) gate_.release(j + 1);
-      }
+      recorder_->take_state(state_);
     }
-    msg::JointCommand c;
     fdds::SampleInfo info;
-    while (command_reader_->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+    while (command_reader_->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       any = true;
-      const int j = c.joint() - 1;
-      if (c.step() >= cfg_.steps) continue;
-      // The plant's gate, so that the record holds what the plant could apply: the owner's.
-      if (gate_.check(c.run_id(), c.joint(), c.step(), c.torque(),
-                      dds::writer_id(info.publication_handle),
-                      cfg_.steps) != plant::Rejection::kNone) {
-        continue;
-      }
-      command_torques_[slot(c.step(), j)] = c.torque();
-      steps_[c.step()].command_mask |= 1u << j;
-      // What the controller computed for it (the record's columns).
-      const msg::StepDiagnostics& d = c.diagnostics();
-      JointRow& row = rows_[slot(c.step(), j)];
-      row.q_hat = d.q_hat_next();
-      row.e_m = d.model_error();
-      row.e_u = d.command_error();
-      row.sens_model = d.model_sensitivity();
-      row.k1 = d.k1();
-      row.k2 = d.k2();
-      row.k3 = d.k3();
-      row.adapt = d.adaptation_active();
-      // The count so far: the newest step's is the run's.
-      auto& [guard_step, guard_count] = guard_events_[static_cast<std::size_t>(j)];
-      if (c.step() >= guard_step) {
-        guard_step = c.step();
-        guard_count = d.guard_events();
-      }
+      recorder_->take_command(command_, dds::writer_id(info.publication_handle));
     }
     msg::LoopStatistics st;
-    while (dds::take_valid(stats_reader_, st)) {
-      if (st.run_id() == run_id_ && st.participant() == "plant-run") run_stats_ = st;
-    }
+    while (dds::take_valid(stats_reader_, st)) recorder_->take_statistics(st);
     take_checkpoints();
     return any;
   }
@@ -327,58 +265,6 @@ class SupervisorRun {
     }
   }
 
-  // Joints whose samples at step k may be missing because the plant held them: a state within
-  // the detection window after k reports the joint in safe hold. Sets `known` false when those
-  // states have not all arrived yet.
-  std::uint32_t held_at(std::uint64_t k, bool& known) const {
-    known = true;
-    std::uint32_t held = 0;
-    const std::uint64_t window = cfg_.faults.safe_hold.loss_after_steps + 2;
-    for (std::uint64_t s = k + 1; s <= std::min<std::uint64_t>(k + window, cfg_.steps); ++s) {
-      if (!steps_[s].has_state) {
-        known = false;
-        continue;
-      }
-      held |= steps_[s].safe_hold_mask;
-    }
-    return held;
-  }
-
-  // "step k: state, command of joint 2, ..." for the first incomplete step.
-  std::string first_missing() const {
-    for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
-      const StepSamples& s = steps_[k];
-      std::string what;
-      if (!s.has_state) what = "state";
-      for (int j = 0; j < n_; ++j) {
-        if (!(s.command_mask & (1u << j)))
-          what +=
-              (what.empty() ? "" : ", ") + std::string("command of joint ") + std::to_string(j + 1);
-      }
-      if (!what.empty()) return "step " + std::to_string(k) + ": " + what;
-    }
-    return steps_[cfg_.steps].has_state ? "none" : "the final state";
-  }
-
-  // Advances recorded_ over the steps that are complete, up to k. A joint the plant held is
-  // excused from commands (the record marks the gap with fault events).
-  bool complete_up_to(std::uint64_t k) {
-    for (; recorded_ < k; ++recorded_) {
-      if (!step_complete(recorded_)) return false;
-    }
-    return true;
-  }
-
-  bool step_complete(std::uint64_t k) const {
-    const std::uint32_t all = (1u << n_) - 1u;
-    const StepSamples& s = steps_[k];
-    if (!s.has_state) return false;
-    if (s.command_mask == all) return true;
-    bool known = false;
-    const std::uint32_t held = held_at(k, known);
-    return (s.command_mask | held) == all;
-  }
-
   // Receives until the plant is done and every sample is in (or the run failed).
   bool record(std::string& why) {
     auto last_sample = Clock::now();
@@ -391,8 +277,8 @@ class SupervisorRun {
       std::this_thread::sleep_for(kRecordBatch);
       if (drain()) last_sample = Clock::now();
       poll_status();
-      complete_up_to(cfg_.steps);
-      while (next_progress > 0 && recorded_ >= next_progress && next_progress <= cfg_.steps) {
+      const std::uint64_t recorded = recorder_->advance();
+      while (next_progress > 0 && recorded >= next_progress && next_progress <= cfg_.steps) {
         if (tty) {
           std::fprintf(stderr, "\r[%3d%%] step %llu/%llu",
                        static_cast<int>(100 * next_progress / cfg_.steps),
@@ -407,9 +293,9 @@ class SupervisorRun {
       const auto plant = peers_.find("plant");
       const bool plant_done =
           plant != peers_.end() && plant->second.last.state() == msg::PARTICIPANT_DONE;
-      if (plant_done && recorded_ >= cfg_.steps && steps_[cfg_.steps].has_state) return true;
+      if (plant_done && recorded >= cfg_.steps && recorder_->has_final_state()) return true;
       if (plant_done && Clock::now() - last_sample > std::chrono::seconds(2)) {
-        why = "the plant finished but samples are missing, first at " + first_missing();
+        why = "the plant finished but samples are missing, first at " + recorder_->first_missing();
         return false;
       }
       why = peer_problem();
@@ -419,12 +305,12 @@ class SupervisorRun {
         return false;
       }
       if (stop_requested()) {
-        why = "stopped at step " + std::to_string(recorded_);
+        why = "stopped at step " + std::to_string(recorded);
         return false;
       }
       if (Clock::now() - last_sample > o_.stall_timeout) {
         why = "no sample for " + std::to_string(o_.stall_timeout.count() / 1000) + " s at step " +
-              std::to_string(recorded_);
+              std::to_string(recorded);
         return false;
       }
     }
@@ -449,79 +335,10 @@ class SupervisorRun {
     take_checkpoints();
   }
 
-  // The record from the rows (moved out: the samples are gone afterwards): the reference, the
-  // commanded torque where no later state reports the applied one, the fault events; steps
-  // without a state are left out.
   RunRecord take_record() {
-    RunRecord rec;
-    rec.joint_count = n_;
-    rec.steps_expected = cfg_.steps;
-    rec.steps.reserve(cfg_.steps);
-    for (const auto& c : cfg_.controllers) rec.controller.push_back(c.label());
-    rec.events = events_;
-    for (const auto& [step, count] : guard_events_) rec.guard_events.push_back(count);
-    if (run_stats_) {
-      const msg::LoopStatistics& s = *run_stats_;
-      rec.rejected = {{"wrong_run", s.rejected_wrong_run()},
-                      {"joint", s.rejected_joint()},
-                      {"non_finite", s.rejected_non_finite()},
-                      {"over_limit", s.rejected_over_limit()},
-                      {"stale", s.rejected_stale()},
-                      {"future", s.rejected_future()},
-                      {"foreign_writer", s.rejected_foreign_writer()}};
-    }
-    controller::ArmSignals arm;
-    JointVector q_d_next;
-    add_fault_events(rec);
-    std::size_t kept = 0;  // rows of steps with a state, compacted in place
-    for (std::uint64_t k = 0; k < cfg_.steps; ++k) {
-      const StepSamples& s = steps_[k];
-      if (!step_complete(k)) ++rec.samples_lost;
-      if (!s.has_state) continue;  // nothing to show for this step
-      sample_reference(cfg_, k, arm, q_d_next);
-      rec.steps.push_back({k, static_cast<double>(k) * cfg_.dt(), s.payload_mass});
-      for (int i = 0; i < n_; ++i) {
-        JointRow& row = rows_[slot(k, i)];
-        row.q_d = arm.q_d[i];
-        // No state k + 1 to report the applied torque: the command, limited as the plant would.
-        if (!steps_[k + 1].has_state && (s.command_mask & (1u << i))) {
-          row.u = applied_torque(cfg_, command_torques_[slot(k, i)]);
-        }
-        if (kept != slot(k, i)) rows_[kept] = row;
-        ++kept;
-      }
-    }
-    rows_.resize(kept);
-    rec.joints = std::move(rows_);
-    return rec;
-  }
-
-  // The plant's safe-hold transitions as record events (state k + 1 reports the torque of step k),
-  // after the scenario's events, ordered by step.
-  void add_fault_events(RunRecord& rec) const {
-    std::uint32_t hold = 0, lost = 0;
-    for (std::uint64_t k = 1; k <= cfg_.steps; ++k) {
-      if (!steps_[k].has_state) continue;
-      const StepSamples& st = steps_[k];
-      for (int j = 0; j < n_; ++j) {
-        const std::uint32_t bit = 1u << j;
-        const bool was_lost = lost & bit, was_held = hold & bit;
-        const bool is_lost = st.lost_mask & bit, is_held = st.safe_hold_mask & bit;
-        const double t = static_cast<double>(k - 1) * cfg_.dt();
-        if (is_lost && !was_lost) {
-          rec.events.push_back({k - 1, t, kJointLostEvent,
-                                static_cast<double>(last_command_steps_[slot(k, j)]), j + 1});
-        } else if (is_held && !is_lost && (was_lost || !was_held)) {
-          rec.events.push_back({k - 1, t, kHandoverEvent, 0.0, j + 1});
-        } else if (!is_held && was_held) {
-          rec.events.push_back({k - 1, t, kJointLiveEvent, 0.0, j + 1});
-        }
-      }
-      hold = st.safe_hold_mask;
-      lost = st.lost_mask;
-    }
-    std::stable_sort(rec.events.begin(), rec.events.end(),
-                     [](const EventRow& a, const EventRow& b) { return a.step < b.step; });
+    std::vector<std::string> labels;
+    for (const auto& c : cfg_.controllers) labels.push_back(c.label());
+    return recorder_->take_record(cfg_.reference, std::move(labels), events_);
   }
 
   RunTiming timing(double wall) const {
@@ -529,22 +346,22 @@ class SupervisorRun {
     t.wall_time_s = wall;
     t.first_step_s = first_step_s_;
     t.steps_per_second = static_cast<double>(cfg_.steps) / wall;
-    if (run_stats_) {
+    if (const auto& stats = recorder_->run_statistics(); stats) {
       LoopTiming l;
-      l.latency_p50_us = run_stats_->latency_p50_us();
-      l.latency_p99_us = run_stats_->latency_p99_us();
-      l.latency_p999_us = run_stats_->latency_p999_us();
-      l.latency_max_us = run_stats_->latency_max_us();
-      l.jitter_p50_us = run_stats_->jitter_p50_us();
-      l.jitter_p99_us = run_stats_->jitter_p99_us();
-      l.jitter_p999_us = run_stats_->jitter_p999_us();
-      l.jitter_max_us = run_stats_->jitter_max_us();
-      l.period_mean_us = run_stats_->period_mean_us();
-      l.period_stddev_us = run_stats_->period_stddev_us();
-      l.period_max_us = run_stats_->period_max_us();
-      l.missed_deadlines = run_stats_->missed_deadlines();
-      l.soft_timeouts = run_stats_->soft_timeouts();
-      l.max_command_age_steps = run_stats_->max_command_age();
+      l.latency_p50_us = stats->latency_p50_us();
+      l.latency_p99_us = stats->latency_p99_us();
+      l.latency_p999_us = stats->latency_p999_us();
+      l.latency_max_us = stats->latency_max_us();
+      l.jitter_p50_us = stats->jitter_p50_us();
+      l.jitter_p99_us = stats->jitter_p99_us();
+      l.jitter_p999_us = stats->jitter_p999_us();
+      l.jitter_max_us = stats->jitter_max_us();
+      l.period_mean_us = stats->period_mean_us();
+      l.period_stddev_us = stats->period_stddev_us();
+      l.period_max_us = stats->period_max_us();
+      l.missed_deadlines = stats->missed_deadlines();
+      l.soft_timeouts = stats->soft_timeouts();
+      l.max_command_age_steps = stats->max_command_age();
       t.loop = l;
     }
     for (int i = 0; i <= n_; ++i) {
@@ -558,14 +375,14 @@ class SupervisorRun {
 
   int write(double wall, const std::string& failure) {
     const std::string dir = o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir;
-    const RunRecord rec = take_record();
-    release_samples();  // the record has what it needs: the run directory's writers need room
+    const RunRecord rec = take_record();  // the samples go: the run directory's writers need room
     const RunMetrics metrics = compute_metrics(cfg_, rec);
     const RunTiming t = timing(wall);
     try {
       write_run(dir, cfg_, o_.mode, rec, metrics, t);
       for (int i = 0; i < n_; ++i) {
-        const std::string target = weights_target(cfg_, i, dir);
+        const std::string target =
+            controller::weights_target(cfg_.controllers[static_cast<std::size_t>(i)], dir);
         if (target.empty()) continue;
         const auto it = checkpoints_.find(i);
         if (it == checkpoints_.end()) {
@@ -573,7 +390,7 @@ class SupervisorRun {
                        target);
           continue;
         }
-        write_weights_text(target, it->second);
+        controller::write_weights_text(target, it->second);
       }
     } catch (const InputError& e) {
       spdlog::error("supervisor: {}", e.what());
@@ -606,25 +423,14 @@ class SupervisorRun {
       const std::string why =
           failure.empty() ? std::to_string(rec.samples_lost) + " steps lost" : failure;
       std::fprintf(stderr, "armloop-supervisor: run incomplete: %s\n", why.c_str());
-      status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(recorded_), why);
+      status_.publish(msg::PARTICIPANT_FAILED, run_id_,
+                      static_cast<std::uint32_t>(recorder_->recorded()), why);
       status_.flush();
       return 1;
     }
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
     status_.flush();
     return 0;
-  }
-
-  // Index of joint j (0-based) at step k in the step-major per-joint arrays.
-  std::size_t slot(std::uint64_t k, int j) const {
-    return static_cast<std::size_t>(k) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j);
-  }
-
-  void release_samples() {
-    std::vector<StepSamples>().swap(steps_);
-    std::vector<JointRow>().swap(rows_);
-    std::vector<std::uint32_t>().swap(last_command_steps_);
-    std::vector<double>().swap(command_torques_);
   }
 
   int finish_failed(const std::string& why) {
@@ -656,20 +462,13 @@ class SupervisorRun {
   bool running_ = false;
   std::uint64_t plant_instance_ = 0;  // ParticipantStatus.instance of the run's plant
   fdds::DataReader* stats_reader_ = nullptr;
-  plant::CommandGate gate_{n_, 0, cfg_.torque_limit, true};  // run id set in the constructor
+  std::unique_ptr<StepRecorder> recorder_;  // samples -> the record's rows
   std::unique_ptr<dds::StatusWatch> status_watch_;
   std::map<std::string, PeerStatus> peers_;
-  std::vector<StepSamples> steps_;                 // 0..N
-  std::vector<JointRow> rows_;                     // N x n, step-major: the record's rows
-  std::vector<std::uint32_t> last_command_steps_;  // (N + 1) x n: PlantState.last_command_step
-  std::vector<double> command_torques_;            // N x n: the commanded torque [N*m]
-  // Per joint: the step of the newest diagnostics taken, and its guard-event count.
-  std::vector<std::pair<std::uint64_t, std::uint64_t>> guard_events_;
-  std::vector<EventRow> events_;
+  std::vector<EventRow> events_;  // the scenario's, as published
   std::map<int, std::string> checkpoints_;
-  std::optional<msg::LoopStatistics> run_stats_;
   msg::PlantState state_;
-  std::uint64_t recorded_ = 0;  // steps 0..recorded_-1 are complete
+  msg::JointCommand command_;
 };
 
 }  // namespace
@@ -679,9 +478,9 @@ int run_supervisor_node(const SupervisorOptions& o) {
   std::string text;
   std::vector<std::string> weights;
   try {
-    text = read_scenario_text(o.scenario_path);
+    text = contract::read_scenario_text(o.scenario_path);
     cfg = parse_scenario(text, o.scenario_path, o.seed);
-    weights = read_checkpoints(cfg, o.scenario_path);
+    weights = controller::read_checkpoints(cfg.controllers, o.scenario_path);
     if (cfg.joint_count() > 31) throw ConfigError(o.scenario_path + ": at most 31 joints");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop-supervisor: %s\n", e.what());

@@ -15,11 +15,11 @@
 #include <thread>
 
 #include "common/errors.h"
+#include "controller_service/controller_setup.h"
 #include "idl/sweep.pb.h"
-#include "supervisor/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
+#include "supervisor/run_config.h"
 #include "supervisor/run_report.h"
-#include "supervisor/scenario_loader.h"
 
 namespace armloop::supervisor {
 
@@ -31,8 +31,8 @@ constexpr double kAsInScenario = std::numeric_limits<double>::quiet_NaN();
 
 // The scenario of one grid point: the first payload event gets the point's mass and time.
 RunConfig point_config(const SweepPoint& p) {
-  return parse_scenario(read_scenario_text(p.scenario_path), p.scenario_path, std::nullopt,
-                        [&](scenario::Scenario& s) {
+  return parse_scenario(contract::read_scenario_text(p.scenario_path), p.scenario_path,
+                        std::nullopt, [&](scenario::Scenario& s) {
                           for (auto& e : *s.mutable_events()) {
                             if (!e.has_payload()) continue;
                             if (!std::isnan(p.payload_kg))
@@ -90,7 +90,7 @@ void run_sweep(std::vector<SweepPoint>& points, int workers,
     for (std::size_t i = next++; i < points.size(); i = next++) {
       try {
         const RunConfig cfg = point_config(points[i]);
-        ControllerSet controllers = build_controllers(cfg);
+        ControllerSet controllers = controller::build_controllers(cfg, cfg.controllers);
         RunRecord record;
         InProcessOptions options;
         options.true_sensitivity = false;

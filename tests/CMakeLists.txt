@@ -38,10 +38,18 @@ armloop_test(command_gate_test SOURCES plant_service/command_gate_test.cc
              DEPS armloop::plant_core LABELS unit)
 armloop_test(safe_hold_test SOURCES plant_service/safe_hold_test.cc
              DEPS armloop::plant_core LABELS unit)
+armloop_test(lockstep_barrier_test SOURCES plant_service/lockstep_barrier_test.cc
+             DEPS armloop::plant_core LABELS unit)
+armloop_test(plant_config_test SOURCES plant_service/plant_config_test.cc
+             DEPS armloop::plant_config LABELS unit)
+armloop_test(scenario_file_test SOURCES run_contract/scenario_file_test.cc
+             DEPS armloop::run_contract LABELS unit)
+armloop_test(run_basics_test SOURCES run_contract/run_basics_test.cc
+             DEPS armloop::run_contract LABELS unit)
 armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
              DEPS armloop::plant_node LABELS unit)
 
-armloop_test(scenario_loader_test SOURCES supervisor/scenario_loader_test.cc
+armloop_test(run_config_test SOURCES supervisor/run_config_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 armloop_test(inprocess_runner_test SOURCES supervisor/inprocess_runner_test.cc
              DEPS armloop::supervisor_io LABELS unit)
@@ -49,13 +57,15 @@ armloop_test(metrics_test SOURCES supervisor/metrics_test.cc DEPS armloop::super
              LABELS unit)
 armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
              DEPS armloop::supervisor_core LABELS unit)
+armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
+             DEPS armloop::supervisor_core LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 armloop_test(learning_goal_test SOURCES supervisor/learning_goal_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(learning_goal_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_compile_definitions(scenario_loader_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(run_config_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(inprocess_runner_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 armloop_test(two_layer_network_test SOURCES controller_service/two_layer_network_test.cc
@@ -76,6 +86,8 @@ armloop_test(state_archive_test SOURCES controller_service/state_archive_test.cc
              DEPS armloop::controller_core LABELS unit)
 armloop_test(computed_torque_test SOURCES controller_service/computed_torque_test.cc
              DEPS armloop::controller_core LABELS unit)
+armloop_test(controller_config_test SOURCES controller_service/controller_config_test.cc
+             DEPS armloop::controller_config LABELS unit)
 
 add_test(NAME plant_sim_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plant_service/plant_sim_cli_test.sh
@@ -100,6 +112,11 @@ set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 600 RU
 add_test(NAME clang_format
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(clang_format PROPERTIES LABELS "lint" TIMEOUT 120)
+# The dependency rules of docs/architecture.md: no upward include, no service target linking a
+# supervisor target, the plant linking no controller, the run contract below every service.
+add_test(NAME layering
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/check_layering.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(layering PROPERTIES LABELS "lint" TIMEOUT 300)
 
 
 # The distributed run: real processes over Fast DDS on loopback, one domain id per test.

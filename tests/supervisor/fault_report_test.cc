@@ -56,7 +56,7 @@ TEST(FaultReport, ALossAfterAScriptedKillOfThatJointIsScripted) {
   corrupt.kind = FaultSpec::Kind::kCorruptCommands;
   corrupt.joint = 2;
   corrupt.step = 10;
-  cfg.faults.script = {kill, corrupt};
+  cfg.fault_script = {kill, corrupt};
   const std::vector<FaultEntry> f = fault_entries(cfg, rec);
   ASSERT_EQ(f.size(), 2u);
   EXPECT_TRUE(f[0].scripted);

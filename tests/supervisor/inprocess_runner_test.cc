@@ -9,10 +9,10 @@
 
 #include <Eigen/LU>
 
+#include "controller_service/controller_factory.h"
 #include "plant_service/arm_dynamics.h"
-#include "supervisor/controller_factory.h"
 #include "supervisor/metrics.h"
-#include "supervisor/scenario_loader.h"
+#include "supervisor/run_config.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -23,7 +23,9 @@ const fs::path kScenarios = fs::path(ARMLOOP_SOURCE_DIR) / "supervisor" / "scena
 RunRecord run(const std::string& scenario) {
   const RunConfig cfg = load_scenario((kScenarios / scenario).string());
   ControllerSet controllers;
-  for (int i = 0; i < cfg.joint_count(); ++i) controllers.push_back(make_controller(cfg, i));
+  for (int i = 0; i < cfg.joint_count(); ++i)
+    controllers.push_back(
+        controller::make_controller(cfg.controllers.at(static_cast<std::size_t>(i)), cfg.arm, i));
   RunRecord record;
   run_inprocess(cfg, controllers, record);
   return record;

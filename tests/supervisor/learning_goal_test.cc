@@ -12,10 +12,10 @@
 #include <filesystem>
 #include <string>
 
-#include "supervisor/controller_setup.h"
+#include "controller_service/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/metrics.h"
-#include "supervisor/scenario_loader.h"
+#include "supervisor/run_config.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -24,7 +24,7 @@ RunMetrics run(const std::string& scenario, std::uint64_t seed) {
   const auto path = std::filesystem::path(ARMLOOP_SOURCE_DIR) / "supervisor" / "scenarios" /
                     (scenario + ".textproto");
   const RunConfig cfg = load_scenario(path.string(), seed);
-  ControllerSet controllers = build_controllers(cfg);
+  ControllerSet controllers = controller::build_controllers(cfg, cfg.controllers);
   RunRecord record;
   InProcessOptions options;
   options.true_sensitivity = false;

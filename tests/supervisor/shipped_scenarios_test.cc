@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <vector>
 
-#include "supervisor/controller_setup.h"
+#include "controller_service/controller_setup.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/metrics.h"
-#include "supervisor/scenario_loader.h"
+#include "supervisor/run_config.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -125,7 +125,7 @@ TEST_P(ShippedScenarioTest, MetricsMatchTheReviewedValues) {
   const auto path = std::filesystem::path(ARMLOOP_SOURCE_DIR) / "supervisor" / "scenarios" /
                     (std::string(e.scenario) + ".textproto");
   const RunConfig cfg = load_scenario(path.string());
-  ControllerSet controllers = build_controllers(cfg);
+  ControllerSet controllers = controller::build_controllers(cfg, cfg.controllers);
   RunRecord record;
   InProcessOptions options;
   options.true_sensitivity = false;  // analysis only: no effect on the loop

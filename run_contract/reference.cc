@@ -1,8 +1,8 @@
-#include "supervisor/reference.h"
+#include "run_contract/reference.h"
 
 #include <cmath>
 
-namespace armloop::supervisor {
+namespace armloop::contract {
 
 Reference Reference::paper_eq23() {
   const double phase = -M_PI / 2.0;
@@ -35,4 +35,4 @@ void Reference::acceleration(double t, JointVector& qddot_d) const {
   }
 }
 
-}  // namespace armloop::supervisor
+}  // namespace armloop::contract

@@ -7,7 +7,7 @@
 
 #include "common/joint_vector.h"
 
-namespace armloop::supervisor {
+namespace armloop::contract {
 
 struct Sinusoid {
   double offset_rad = 0.0;
@@ -32,4 +32,4 @@ class Reference {
   std::vector<Sinusoid> joints_;
 };
 
-}  // namespace armloop::supervisor
+}  // namespace armloop::contract

@@ -1,5 +1,5 @@
 // Scenario files: the shipped ones load; bad ones are rejected with file:line and the field.
-#include "supervisor/scenario_loader.h"
+#include "supervisor/run_config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -52,7 +52,7 @@ duration_s: 1
 controller { joint: 0 fixed_pid {} }
 )";
 
-TEST(ScenarioLoaderTest, EveryShippedScenarioLoads) {
+TEST(RunConfigTest, EveryShippedScenarioLoads) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kScenarios)) {
     if (entry.path().extension() != ".textproto") continue;
@@ -62,7 +62,7 @@ TEST(ScenarioLoaderTest, EveryShippedScenarioLoads) {
   EXPECT_GE(count, 25);
 }
 
-TEST(ScenarioLoaderTest, AppliesThePapersDefaults) {
+TEST(RunConfigTest, AppliesThePapersDefaults) {
   ScenarioFile f(kGood);
   const RunConfig cfg = load_scenario(f.path());
   EXPECT_EQ(cfg.joint_count(), 2);
@@ -71,21 +71,21 @@ TEST(ScenarioLoaderTest, AppliesThePapersDefaults) {
   EXPECT_DOUBLE_EQ(cfg.transient_s, 0.5);
   EXPECT_DOUBLE_EQ(cfg.settle_band_rad, 0.01);
   // Starts on eq. 23 at rest: q_d(0) = (-0.77 - 0.8, -0.8 + 0.8).
-  EXPECT_NEAR(cfg.q0[0], -1.57, 1e-12);
-  EXPECT_NEAR(cfg.q0[1], 0.0, 1e-12);
-  EXPECT_NEAR(cfg.qdot0.norm(), 0.0, 1e-12);
+  EXPECT_NEAR(cfg.plant.q0[0], -1.57, 1e-12);
+  EXPECT_NEAR(cfg.plant.q0[1], 0.0, 1e-12);
+  EXPECT_NEAR(cfg.plant.qdot0.norm(), 0.0, 1e-12);
   // fixed_pid default: triple pole at 20 rad/s on J = (10, 2).
   EXPECT_NEAR(cfg.controllers[0].gains[0], -12000.0, 1e-9);
   EXPECT_NEAR(cfg.controllers[1].gains[2], -3.0 * 2.0 * 20.0 / 0.002, 1e-9);
 }
 
-TEST(ScenarioLoaderTest, ReportsSyntaxErrorsWithLineAndColumn) {
+TEST(RunConfigTest, ReportsSyntaxErrorsWithLineAndColumn) {
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\nbogus_field: 3\n"), HasSubstr(":3:"));
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: \"x\"\n"), HasSubstr(":2:"));
   EXPECT_THAT(error_of("name: \"t\" {\n"), HasSubstr(":1:"));
 }
 
-TEST(ScenarioLoaderTest, ReportsBadValuesWithTheLineOfTheField) {
+TEST(RunConfigTest, ReportsBadValuesWithTheLineOfTheField) {
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: -1\ncontroller { fixed_pid {} }\n"),
               HasSubstr(":2: duration_s: must be in (0, 3600]"));
   EXPECT_THAT(error_of(std::string(kGood) + "events { t_s: 5 payload { mass_kg: 1 } }\n"),
@@ -106,7 +106,7 @@ TEST(ScenarioLoaderTest, ReportsBadValuesWithTheLineOfTheField) {
               HasSubstr(":4: initial.offset_rad: expected 2 values"));
 }
 
-TEST(ScenarioLoaderTest, ReportsControllerProblemsNamingTheJoint) {
+TEST(RunConfigTest, ReportsControllerProblemsNamingTheJoint) {
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\ncontroller { joint: 1 fixed_pid {} }\n"),
               HasSubstr("joint 2 has no controller"));
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\ncontroller { joint: 3 fixed_pid {} }\n"),
@@ -128,7 +128,7 @@ TEST(ScenarioLoaderTest, ReportsControllerProblemsNamingTheJoint) {
               HasSubstr("controller[0].fixed_pid.gains.omega_rad_s: must be > 0"));
 }
 
-TEST(ScenarioLoaderTest, RejectsAMissingFileAndAMissingReferenceForOtherArms) {
+TEST(RunConfigTest, RejectsAMissingFileAndAMissingReferenceForOtherArms) {
   EXPECT_THROW(load_scenario("/nonexistent/armloop.textproto"), ConfigError);
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\narm { links { length_m: 1 mass_kg: 1 } }\n"
                        "controller { fixed_pid {} }\n"),

@@ -1,4 +1,4 @@
-#include "supervisor/weights_io.h"
+#include "controller_service/weights_io.h"
 
 #include <google/protobuf/text_format.h>
 
@@ -8,7 +8,7 @@
 #include "common/errors.h"
 #include "idl/record.pb.h"
 
-namespace armloop::supervisor {
+namespace armloop::controller {
 namespace {
 
 template <typename Matrix>
@@ -33,8 +33,7 @@ void get(const google::protobuf::RepeatedField<double>& in, Matrix& m, const std
 
 }  // namespace
 
-std::string format_weights(const controller::NeuroPid& pid, int joint,
-                           const std::string& scenario) {
+std::string format_weights(const NeuroPid& pid, int joint, const std::string& scenario) {
   record::WeightsCheckpoint ckpt;
   const auto& l = pid.learned();
   ckpt.set_variant(pid.params().variant);
@@ -68,18 +67,17 @@ std::string read_weights_text(const std::string& path) {
   return buffer.str();
 }
 
-void save_weights(const std::string& path, const controller::NeuroPid& pid, int joint,
+void save_weights(const std::string& path, const NeuroPid& pid, int joint,
                   const std::string& scenario) {
   write_weights_text(path, format_weights(pid, joint, scenario));
 }
 
-controller::NeuroPid::Learned load_weights(const std::string& path,
-                                           const controller::NeuroPid& pid) {
+NeuroPid::Learned load_weights(const std::string& path, const NeuroPid& pid) {
   return parse_weights(read_weights_text(path), path, pid);
 }
 
-controller::NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
-                                            const controller::NeuroPid& pid) {
+NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
+                                const NeuroPid& pid) {
   record::WeightsCheckpoint ckpt;
   if (!google::protobuf::TextFormat::ParseFromString(text, &ckpt)) {
     throw InputError(path + ": not a WeightsCheckpoint in text format");
@@ -88,7 +86,7 @@ controller::NeuroPid::Learned parse_weights(const std::string& text, const std::
     throw InputError(path + ": weights of variant '" + ckpt.variant() + "', the controller is '" +
                      pid.params().variant + "'");
   }
-  controller::NeuroPid::Learned l = pid.learned();
+  NeuroPid::Learned l = pid.learned();
   get(ckpt.phi_w1(), l.phi.w1, path, "phi_w1");
   get(ckpt.phi_w2(), l.phi.w2, path, "phi_w2");
   get(ckpt.psi_w1(), l.psi.w1, path, "psi_w1");
@@ -101,4 +99,4 @@ controller::NeuroPid::Learned parse_weights(const std::string& text, const std::
   return l;
 }
 
-}  // namespace armloop::supervisor
+}  // namespace armloop::controller

@@ -1,4 +1,4 @@
-#include "supervisor/scenario_channel.h"
+#include "run_contract/scenario_channel.h"
 
 #include <optional>
 #include <stdexcept>
@@ -6,17 +6,16 @@
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
 #include "common/stop_signal.h"
-#include "supervisor/scenario_loader.h"
 
-namespace armloop::supervisor {
+namespace armloop::contract {
 
 ReceivedScenario wait_for_scenario(dds::Participant& participant,
                                    std::chrono::milliseconds timeout) {
   auto* reader =
       participant.reader(participant.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic),
                          dds::durable_reader_qos());
-  ReceivedScenario received;
-  const bool got = dds::wait_until([&] { return dds::take_valid(reader, received.sample); },
+  msg::RunScenario sample;
+  const bool got = dds::wait_until([&] { return dds::take_valid(reader, sample); },
                                    [] { return stop_requested(); }, timeout);
   if (!got) {
     throw std::runtime_error(stop_requested()
@@ -26,11 +25,11 @@ ReceivedScenario wait_for_scenario(dds::Participant& participant,
                                        " s (is armloop-supervisor running on domain " +
                                        std::to_string(participant.domain_id()) + "?)");
   }
-  const auto& s = received.sample;
-  received.cfg =
-      parse_scenario(s.scenario_text(), s.source_path(),
-                     s.seed_override() ? std::optional<std::uint64_t>(s.seed()) : std::nullopt);
-  return received;
+  ScenarioSource source = ScenarioSource::parse(
+      sample.scenario_text(), sample.source_path(),
+      sample.seed_override() ? std::optional<std::uint64_t>(sample.seed()) : std::nullopt);
+  RunBasics basics = resolve_basics(source);
+  return {std::move(sample), std::move(source), std::move(basics)};
 }
 
-}  // namespace armloop::supervisor
+}  // namespace armloop::contract

@@ -1,0 +1,40 @@
+// A joint's part of a run, resolved by its controller from the scenario (run_contract/): which
+// controller runs the joint and with what parameters: the fixed PID's gains, the neuro-PID's
+// (eqs. 3-18, controller_service/neuro_pid_params.h), computed torque's, and the weight
+// checkpoints it loads and saves. Each controller process resolves only its own joint.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "controller_service/neuro_pid_params.h"
+#include "controller_service/pid_gains.h"
+#include "run_contract/run_basics.h"
+#include "run_contract/scenario_file.h"
+
+namespace armloop::controller {
+
+struct ControllerSpec {
+  enum class Kind { kFixedPid, kNeuroPid, kComputedTorque };
+  Kind kind = Kind::kFixedPid;
+  PidGains gains = PidGains::Zero();  // fixed_pid, or neuro's K0
+  NeuroPidParams neuro;               // kNeuroPid
+  double ct_omega = 20.0;             // kComputedTorque
+  double ct_nominal_payload = 0.0;
+  std::string load_weights;   // absolute path or empty
+  std::string save_weights;   // absolute path or empty
+  std::string label() const;  // "neuro_pid/paper", "fixed_pid", "computed_torque"
+  // Reads the whole arm's state (PlantState), not only its joint's.
+  bool centralized() const { return kind == Kind::kComputedTorque; }
+};
+
+// Joint `joint`'s (0-based) controller: its own `controller` entry, else the joint-0 entry.
+// Validates every entry's joint number first (a second entry for a joint, a joint beyond the
+// arm). Throws ConfigError "file:line: path: reason".
+ControllerSpec resolve_controller(const contract::ScenarioSource& source,
+                                  const contract::RunBasics& basics, int joint);
+// Every joint's, in joint order.
+std::vector<ControllerSpec> resolve_controllers(const contract::ScenarioSource& source,
+                                                const contract::RunBasics& basics);
+
+}  // namespace armloop::controller

@@ -1,0 +1,74 @@
+// The part of a run every process agrees on, resolved from the scenario by each of them with this
+// one code: the arm and its step, the run's length, the reference every joint follows, the seed,
+// the torque limit, the scripted faults and the checkpoint period. Each service resolves the rest
+// itself from the same ScenarioSource: the plant its initial state, events, sensor and safe hold
+// (plant_service/plant_config.h), a controller its joint's controller
+// (controller_service/controller_config.h), the supervisor its metrics (supervisor/run_config.h).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/joint_vector.h"
+#include "plant_service/arm_params.h"
+#include "run_contract/reference.h"
+#include "run_contract/scenario_file.h"
+
+namespace armloop::contract {
+
+// delay_commands holds at most this many steps of commands (a fixed ring in the controller).
+inline constexpr std::uint64_t kMaxCommandDelaySteps = 256;
+
+// A scripted fault (scenario `faults.script`), resolved to steps. The supervisor's launcher kills
+// and restarts controllers and sends corrupt commands; a controller drops or delays its own.
+struct FaultSpec {
+  enum class Kind { kKillController, kDropCommands, kDelayCommands, kCorruptCommands };
+  Kind kind = Kind::kKillController;
+  std::uint64_t step = 0;  // when it happens: round(t_s / dt)
+  double t_s = 0.0;
+  int joint = 1;                          // 1-based
+  std::optional<double> restart_after_s;  // kill: restart after this long (none: never)
+  std::uint64_t window_steps = 0;         // drop/delay: the window's length
+  std::uint64_t delay_steps = 0;          // delay: how many steps late each command goes
+  std::uint32_t count = 0;                // corrupt: how many bad commands
+  const char* name() const;               // "kill_controller", "drop_commands", ...
+};
+
+struct RunBasics {
+  std::string name;
+  std::string description;
+  plant::ArmParams arm;
+  Reference reference{{}};
+  std::uint64_t steps = 0;
+  std::uint64_t seed = 0;
+  std::optional<double> torque_limit;  // [N·m], on every joint
+  // Per joint, the inertia that gains and brakes are designed on when the scenario gives none:
+  // the paper's (10, 2) kg·m² for its arm, else M_jj(q_d(0)), the inertia joint j feels at the
+  // start pose with the other joints held.
+  JointVector nominal_inertia;
+  // How many readers of the whole arm's state (PlantState) a run has: the recorder, and each
+  // joint whose controller is centralized (computed torque). The plant waits for them all.
+  int plant_state_readers = 1;
+  std::vector<FaultSpec> fault_script;          // sorted by step
+  std::uint64_t checkpoint_period_steps = 250;  // 0.5 s at dt = 2 ms
+
+  int joint_count() const { return arm.joint_count(); }
+  double dt() const { return arm.dt; }
+  std::uint64_t steps_of(double seconds) const {
+    return static_cast<std::uint64_t>(std::llround(seconds / dt()));
+  }
+  // The torque the plant applies for a commanded u: clamped to the scenario's limit, if any.
+  double applied_torque(double u) const {
+    return torque_limit ? std::clamp(u, -*torque_limit, *torque_limit) : u;
+  }
+};
+
+// Resolves and validates name, arm, duration, reference, seed, torque limit, fault script and
+// checkpoint period. Throws ConfigError "file:line: path: reason".
+RunBasics resolve_basics(const ScenarioSource& source);
+
+}  // namespace armloop::contract

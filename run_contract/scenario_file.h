@@ -1,0 +1,42 @@
+// A scenario file (protobuf text format, idl/scenario.proto) parsed, with the place of every field
+// kept: what each process of a run resolves its own part from (the plant its arm, events and
+// faults; a controller its joint's controller; the supervisor the whole), so that every error
+// names the file and line of the field at fault: ConfigError "path:line: field: reason".
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "idl/scenario.pb.h"
+#include "run_contract/field_check.h"
+
+namespace armloop::contract {
+
+class ScenarioSource {
+ public:
+  // Parses `text`; `path` is where it was read from (it names the file in messages and anchors
+  // relative weight paths). `seed`, when set, replaces the file's seed (`armloop run --seed`);
+  // `edit`, when given, changes the parsed scenario before anything resolves it (a sweep's grid
+  // point). Throws ConfigError "path:line:column: message" on a syntax error.
+  static ScenarioSource parse(const std::string& text, const std::string& path,
+                              std::optional<std::uint64_t> seed = std::nullopt,
+                              const std::function<void(scenario::Scenario&)>& edit = nullptr);
+
+  const scenario::Scenario& proto() const;
+  const std::string& path() const;
+  // The checker every resolver of this scenario uses: "path:line" of a field, relative paths
+  // taken from the file's folder.
+  const FieldCheck& check() const;
+
+ private:
+  struct Parsed;  // the message, its location tree and the checker that points into both
+  std::shared_ptr<const Parsed> parsed_;
+};
+
+// The file's text; throws ConfigError naming it.
+std::string read_scenario_text(const std::string& path);
+
+}  // namespace armloop::contract
