@@ -8,12 +8,16 @@ armloop_library(controller_core
   PUBLIC_DEPS armloop::common armloop::plant_core)
 
 # A joint's part of the run, resolved from the scenario (run_contract/), and its controller built
-# from it: the weight checkpoints it loads and saves, and the inputs it reads at each step.
+# from it: the weight checkpoints it loads and saves, and the inputs it reads at each step. And the
+# controller node's protocol, pure (no DDS entities, threads or I/O; the DDS message types as plain
+# values): the answer to a state, the checkpoints and the resume point, the scripted command
+# faults, what the plant's status says.
 armloop_library(controller_config
   SOURCES controller_config.cc controller_factory.cc controller_setup.cc weights_io.cc
-          joint_inputs.cc
+          joint_inputs.cc step_responder.cc checkpoint_keeper.cc command_faults.cc plant_watch.cc
   HEADERS controller_config.h controller_factory.h controller_setup.h weights_io.h joint_inputs.h
-  PUBLIC_DEPS controller_core armloop::run_contract armloop::proto_types)
+          step_responder.h checkpoint_keeper.h command_faults.h plant_watch.h
+  PUBLIC_DEPS controller_core armloop::run_contract armloop::proto_types armloop::dds_types)
 
 # One joint's controller as a DDS participant (thin adapter over controller_core).
 armloop_library(controller_node

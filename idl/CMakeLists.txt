@@ -37,7 +37,7 @@ install(TARGETS dds_types EXPORT armloopTargets
 install(FILES ${idl_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/idl)
 
 # --- protobuf messages --------------------------------------------------------------------------
-set(ARMLOOP_PROTO_FILES scenario record sweep)
+set(ARMLOOP_PROTO_FILES scenario record sweep summary)
 set(proto_sources "")
 set(proto_headers "")
 foreach(proto ${ARMLOOP_PROTO_FILES})
@@ -65,5 +65,5 @@ target_link_libraries(proto_types PUBLIC protobuf::libprotobuf)
 install(TARGETS proto_types EXPORT armloopTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${proto_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/idl)
-install(FILES armloop.idl scenario.proto record.proto sweep.proto
+install(FILES armloop.idl scenario.proto record.proto sweep.proto summary.proto
         DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop/idl)

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <memory>
+#include <cstdlib>
 #include <optional>
 #include <random>
-#include <vector>
+#include <string>
 
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
@@ -18,13 +18,10 @@
 #include "common/errors.h"
 #include "common/loop_listener.h"
 #include "common/stop_signal.h"
-#include "plant_service/command_gate.h"
-#include "plant_service/lockstep_barrier.h"
-#include "plant_service/loop_statistics.h"
-#include "plant_service/plant.h"
+#include "plant_service/freerun_clock.h"
 #include "plant_service/plant_config.h"
-#include "plant_service/safe_hold.h"
-#include "plant_service/sensor.h"
+#include "plant_service/plant_endpoints.h"
+#include "plant_service/plant_loop.h"
 #include "run_contract/scenario_channel.h"
 
 namespace armloop::plant {
@@ -34,9 +31,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using eprosima::fastrtps::types::ReturnCode_t;
 namespace fdds = eprosima::fastdds::dds;
-using dds::publication_matches;
-using dds::subscription_matches;
-using dds::to_duration;
 
 // Steps between looks at the others' status (watch_peers) when all is well.
 constexpr std::uint64_t kPeerWatchSteps = 64;
@@ -47,20 +41,49 @@ std::int64_t wall_now_ns() {
   return t.to_ns();
 }
 
-// One run of the plant, from the received scenario to the last step.
+std::string joints_of(std::uint32_t mask) {
+  std::string out;
+  for (int i = 0; i < 32; ++i) {
+    if (mask & (1u << i)) out += (out.empty() ? "" : ", ") + std::to_string(i + 1);
+  }
+  return out;
+}
+
+// Says which joints changed mode at step k (SafeHold::apply's mask): lost, handed over, live.
+void log_mode_changes(const SafeHold& hold, std::uint32_t changed, std::uint64_t k,
+                      const SafeHoldParams& params) {
+  for (int i = 0; changed != 0 && i < kMaxJoints; ++i) {
+    if (!(changed & (1u << i))) continue;
+    switch (hold.mode(i)) {
+      case JointMode::kLost:
+        spdlog::warn("plant: joint {} lost at step {} (newest command for step {}): {} applied",
+                     i + 1, k, hold.last_command_step(i), fallback_name(params.fallback));
+        break;
+      case JointMode::kHandover:
+        spdlog::warn("plant: joint {}: controller back at step {}, ramping over {} steps", i + 1, k,
+                     params.ramp_steps);
+        break;
+      case JointMode::kLive:
+        spdlog::info("plant: joint {}: controller in charge again from step {}", i + 1, k);
+        break;
+    }
+  }
+}
+
+// One run of the plant, from the received scenario to the last step: the DDS side of PlantLoop
+// (plant_loop.h, pure), over the plant's endpoints (plant_endpoints.h).
 //
 // Lockstep steps inside the command readers' listener (common/loop_listener.h): the receive
 // thread that takes the last command of step k advances the arm and publishes state k + 1, so no
 // thread is woken in between. The main thread keeps the clock, under the listener's lock: the
-// soft and loss timeouts, a rejoining controller's resends, the stop signal. Free-run keeps its
-// period on the main thread and takes the commands there.
+// soft and loss timeouts, a rejoining controller's resends, the stop signal (the barrier decides,
+// lockstep_barrier.h). Free-run keeps its period on the main thread and takes the commands there.
 class PlantRun : public dds::LoopListener::Target {
  public:
   PlantRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
            const contract::ReceivedScenario& rs, const PlantConfig& own,
            const PlantNodeOptions& options)
-      : p_(p),
-        listener_(listener),
+      : listener_(listener),
         status_(status),
         cfg_(rs.basics),
         own_(own),
@@ -68,63 +91,26 @@ class PlantRun : public dds::LoopListener::Target {
         freerun_(rs.freerun()),
         options_(options),
         n_(cfg_.joint_count()),
-        plant_(cfg_.arm, own_.q0, own_.qdot0, own_.initial_payload_kg),
-        sensor_({own_.measurement.q_noise_rad, own_.measurement.qdot_noise_rad_s,
-                 own_.measurement.q_quantum_rad, cfg_.seed}),
-        hold_(own_.safe_hold, n_, freerun_),
-        barrier_(barrier_params(n_, options, own_)),
-        stats_(cfg_.steps, n_, freerun_ ? cfg_.dt() * 1e6 : 0.0) {
-    state_writer_ = p_.writer(p_.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
-                              dds::loop_writer_qos());
-    fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
-    joint_writers_.reserve(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n_; ++i) {
-      joint_writers_.push_back(
-          p_.writer(joint_topic, dds::joint_state_writer_qos(), dds::joint_partition(i + 1)));
-    }
-    // Keep all: every command is taken and checked (a flood on a joint's instance cannot push
-    // the owner's command out of a keep-last history before the gate sees it).
-    fdds::DataReaderQos command_qos = dds::loop_reader_qos(true);
-    if (freerun_) dds::set_deadline(command_qos, 3 * period());
-    // One reader per joint, each in its joint's partition (access control grants controller i
-    // that partition only).
-    fdds::Topic* command_topic = p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic);
-    command_readers_.reserve(static_cast<std::size_t>(n_));
-    for (int i = 0; i < n_; ++i) {
-      command_readers_.push_back(
-          p_.reader(command_topic, command_qos, dds::joint_partition(i + 1)));
-    }
-    event_reader_ = p_.reader(p_.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic),
-                              dds::event_reader_qos());
-    stats_writer_ = p_.writer(p_.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
-                              dds::statistics_writer_qos());
-    status_reader_ = p_.reader(p_.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
-                               dds::status_reader_qos());
-    status_watch_ = std::make_unique<dds::StatusWatch>(status_reader_);
+        io_(p, n_, freerun_ ? period() : std::chrono::microseconds(0)),
+        loop_(cfg_, own_, run_id_, freerun_,
+              lockstep_clock(n_, options.soft_timeout, options.hard_timeout, own_)) {
     std::random_device rd;
     state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
-    gate_ = std::make_unique<CommandGate>(n_, run_id_, cfg_.torque_limit, freerun_);
   }
 
   int run() {
     // Ready: every controller's command writer and state reader, and the supervisor, matched.
     const bool matched = dds::wait_until(
         [&] {
-          return command_writers_matched() == n_ && joint_readers_matched() == n_ &&
-                 publication_matches(state_writer_) >= cfg_.plant_state_readers;
+          return io_.command_writers_matched() == n_ && io_.joint_readers_matched() == n_ &&
+                 io_.state_readers_matched() >= cfg_.plant_state_readers;
         },
         [] { return stop_requested(); }, options_.ready_timeout);
     if (!matched) {
-      return fail(stop_requested()
-                      ? "stopped before the run started"
-                      : "not every controller matched within " +
-                            std::to_string(options_.ready_timeout.count() / 1000) +
-                            " s: command writers " + std::to_string(command_writers_matched()) +
-                            "/" + std::to_string(n_) + ", joint-state readers " +
-                            std::to_string(joint_readers_matched()) + "/" + std::to_string(n_) +
-                            ", plant-state readers " +
-                            std::to_string(publication_matches(state_writer_)) + "/" +
-                            std::to_string(cfg_.plant_state_readers));
+      return fail(stop_requested() ? "stopped before the run started"
+                                   : "not every controller matched within " +
+                                         std::to_string(options_.ready_timeout.count() / 1000) +
+                                         " s: " + io_.matches(cfg_.plant_state_readers));
     }
     status_.publish(msg::PARTICIPANT_READY, run_id_);
     spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
@@ -150,9 +136,7 @@ class PlantRun : public dds::LoopListener::Target {
     if (rc != 0) return rc;
     publish_state(cfg_.steps);  // state N carries the torque of the last step
     publish_statistics(true);
-    const auto ack = to_duration(std::chrono::seconds(2));
-    state_writer_->wait_for_acknowledgments(ack);
-    stats_writer_->wait_for_acknowledgments(ack);
+    io_.flush(std::chrono::seconds(2));
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
     spdlog::info("plant: done, {} steps", cfg_.steps);
     return 0;
@@ -172,56 +156,53 @@ class PlantRun : public dds::LoopListener::Target {
   // Takes new events; returns true once the run-start event has been seen.
   bool drain_events() {
     msg::ScenarioEvent e;
-    while (dds::take_valid(event_reader_, e)) {
+    while (dds::take_valid(io_.event_reader(), e)) {
       if (e.run_id() != run_id_) continue;
       if (e.kind() == msg::EVENT_RUN_START) {
         started_ = true;
         // Started with another plant process: this one was started again mid-run.
         if (e.value() != static_cast<double>(status_.instance())) joined_late_ = true;
       }
-      if (e.kind() == msg::EVENT_PAYLOAD_MASS) pending_.push_back(e);
+      if (e.kind() == msg::EVENT_PAYLOAD_MASS) {
+        loop_.schedule_payload(e.event_id(), e.effective_step(), e.value());
+      }
     }
     return started_;
   }
 
-  // Applies the payload events due at step k (late ones at once, with a warning).
-  void apply_events(std::uint64_t k) {
-    if (pending_.empty()) return;
-    for (auto it = pending_.begin(); it != pending_.end();) {
-      if (it->effective_step() <= k) {
-        if (it->effective_step() < k) {
-          spdlog::warn("plant: event {} for step {} arrived late, applied at step {}",
-                       it->event_id(), it->effective_step(), k);
-        }
-        if (!plant_.set_payload(it->value())) {
-          spdlog::warn("plant: event {}: payload {} kg rejected", it->event_id(), it->value());
-        }
-        it = pending_.erase(it);
-      } else {
-        ++it;
+  // The supervisor's events, and those due at step k_ applied.
+  void apply_due_events() {
+    drain_events();
+    loop_.apply_events(k_, [&](const PlantLoop::EventNote& e) {
+      if (e.late) {
+        spdlog::warn("plant: event {} for step {} arrived late, applied at step {}", e.event_id,
+                     e.due_step, k_);
       }
+      if (e.refused)
+        spdlog::warn("plant: event {}: payload {} kg rejected", e.event_id, e.payload_kg);
+    });
+  }
+
+  // State k_ out: each joint's JointState first (the loop's critical path), then the
+  // recorder's PlantState.
+  void send_states() {
+    loop_.measure();
+    published_ns_ = wall_now_ns();
+    send_joint_states(loop_.barrier().all_joints());
+    publish_state(k_);
+  }
+
+  void send_joint_states(std::uint32_t mask) {
+    for (int i = 0; i < n_; ++i) {
+      if (!(mask & (1u << i))) continue;
+      loop_.fill_joint_state(i, k_, joint_);
+      io_.write_joint_state(i, joint_);
     }
   }
 
   void publish_state(std::uint64_t k) {
-    const PlantState& s = plant_.state();
-    state_.run_id(run_id_);
-    state_.step(static_cast<std::uint32_t>(k));
-    state_.time(static_cast<double>(k) * cfg_.dt());
-    state_.joint_count(static_cast<std::uint16_t>(n_));
-    for (int i = 0; i < n_; ++i) {
-      state_.q()[static_cast<std::size_t>(i)] = q_meas_[i];
-      state_.qdot()[static_cast<std::size_t>(i)] = qdot_meas_[i];
-      state_.q_true()[static_cast<std::size_t>(i)] = s.q[i];
-      state_.qdot_true()[static_cast<std::size_t>(i)] = s.qdot[i];
-      state_.torque_prev()[static_cast<std::size_t>(i)] = k == 0 ? 0.0 : tau_[i];
-      state_.last_command_step()[static_cast<std::size_t>(i)] =
-          static_cast<std::uint32_t>(hold_.last_command_step(i));
-    }
-    state_.safe_hold_mask(k == 0 ? 0u : hold_.hold_mask());
-    state_.lost_mask(k == 0 ? 0u : hold_.lost_mask());
-    state_.payload_mass(s.payload_kg);
-    if (!state_writer_->write(&state_) && !recorder_drop_warned_) {
+    loop_.fill_state(k, state_);
+    if (!io_.write_state(state_) && !recorder_drop_warned_) {
       // A reliable reader held the keep-all history full for max_blocking_time: this step's
       // record is lost (the supervisor names the step). Said once; rare by construction.
       recorder_drop_warned_ = true;
@@ -229,65 +210,33 @@ class PlantRun : public dds::LoopListener::Target {
     }
   }
 
-  // Measures and publishes state k (each joint's JointState, then PlantState).
-  void publish_step(std::uint64_t k) {
-    const PlantState& s = plant_.state();
-    sensor_.measure(s.q, s.qdot, q_meas_, qdot_meas_);
-    // The controllers' states first: they are the loop's critical path; the recorder's
-    // PlantState after them.
-    published_ns_ = wall_now_ns();
-    for (int i = 0; i < n_; ++i) {
-      joint_.joint(static_cast<std::uint16_t>(i + 1));
-      joint_.run_id(run_id_);
-      joint_.step(static_cast<std::uint32_t>(k));
-      joint_.q(q_meas_[i]);
-      joint_.qdot(qdot_meas_[i]);
-      joint_writers_[static_cast<std::size_t>(i)]->write(&joint_);
-    }
-    publish_state(k);
+  void publish_statistics(bool whole_run) {
+    msg::LoopStatistics s = loop_.statistics(whole_run);
+    io_.write_statistics(s);
   }
 
-  // Takes every command received and passes each through the gate (command_gate.h): accepted
-  // ones set the joint's torque (freerun: the newest wins). Sets the bit of each joint with an
-  // accepted command for step k.
-  void take_commands(std::uint64_t k, std::uint32_t& have_mask) {
-    for (int channel = 1; channel <= n_; ++channel) take_commands_of(channel, k, have_mask);
-  }
-
-  // The same for the reader of one joint's partition (`channel`, 1-based).
-  void take_commands_of(int channel, std::uint64_t k, std::uint32_t& have_mask) {
+  // Every command received on joint `channel`'s partition (1-based) through the loop's gate.
+  void take_commands_of(int channel) {
     fdds::SampleInfo info;
-    fdds::DataReader* reader = command_readers_[static_cast<std::size_t>(channel - 1)];
+    fdds::DataReader* reader = io_.command_readers()[static_cast<std::size_t>(channel - 1)];
     while (reader->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      const std::uint64_t step = command_.step();
-      if (gate_->check(command_.run_id(), command_.joint(), step, command_.torque(),
-                       dds::writer_id(info.publication_handle), k, channel) != Rejection::kNone) {
-        continue;
-      }
-      const int j = command_.joint() - 1;
-      hold_.command(j, step, command_.torque());
-      if (step == k) {
-        have_mask |= 1u << j;
-        stats_.add_latency(static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) *
-                           1e-3);
-      }
-      if (freerun_) stats_.add_command_age(k - step);
+      loop_.offer(command_, dds::writer_id(info.publication_handle), k_, channel,
+                  static_cast<double>(info.reception_timestamp.to_ns() - published_ns_) * 1e-3);
     }
   }
 
   // Lockstep: the main thread starts step 0 and then keeps the clock; the listener (on_samples)
   // and the loss timeout complete the steps (progress).
   int loop_lockstep() {
-    tau_ = JointVector::Zero(n_);
     k_ = 0;
-    const dds::ListeningScope scope(listener_, *this, command_readers_);
+    const dds::ListeningScope scope(listener_, *this, io_.command_readers());
     auto lock = listener_.lock();
     if (begin_step()) progress();
     while (!finished_) {
       // Wakes at the end of the run, else when the clock of the step under way may have
       // something to say (a step that started later only moves that moment later).
-      listener_.wait_for(lock, barrier_.next_check(Clock::now()));
+      listener_.wait_for(lock, loop_.barrier().next_check(Clock::now()));
       if (finished_) break;
       if (stop_requested()) {
         end_run(fail("stopped at step " + std::to_string(k_)));  // no callback steps on
@@ -301,44 +250,38 @@ class PlantRun : public dds::LoopListener::Target {
   // The listener's call (its lock held): one joint's new commands; maybe the step is complete.
   void on_samples(fdds::DataReader* reader) override {
     if (finished_) return;
-    for (int channel = 1; channel <= n_; ++channel) {
-      if (command_readers_[static_cast<std::size_t>(channel - 1)] == reader) {
-        std::uint32_t answered = 0;
-        take_commands_of(channel, k_, answered);
-        barrier_.answered_joints(answered);
-        break;
-      }
-    }
+    const auto& readers = io_.command_readers();
+    const auto it = std::find(readers.begin(), readers.end(), reader);
+    if (it != readers.end()) take_commands_of(static_cast<int>(it - readers.begin()) + 1);
     progress();
   }
 
-  // Starts step k_: events due, the others' status, state k_ out; what it waits for. False if
-  // the run must end (result_ says how).
+  // Starts step k_: events due, the others' status, state k_ out, what the barrier waits for.
+  // False if the run must end (result_ says how).
   bool begin_step() {
     const Clock::time_point start = Clock::now();
-    drain_events();
-    apply_events(k_);
+    apply_due_events();
     // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
     // every 64 steps, and at every step while a joint is lost (its controller's return).
-    if ((k_ % kPeerWatchSteps) == 0 || hold_.lost_mask() != 0) {
+    if ((k_ % kPeerWatchSteps) == 0 || loop_.hold().lost_mask() != 0) {
       if (const std::string why = watch_peers(); !why.empty()) {
         end_run(fail(why));
         return false;
       }
     }
-    publish_step(k_);
+    send_states();
     // Wait for every joint that is live, or lost with its controller back (rejoining).
-    barrier_.begin_step(k_, hold_.lost_mask(), start);
+    loop_.barrier().begin_step(k_, loop_.hold().lost_mask(), start);
     return true;
   }
 
   // Completes every step whose expected commands are in (several if every joint is lost).
   void progress() {
-    while (!finished_ && barrier_.complete()) {
-      barrier_.finish_step();
-      advance(k_);
-      stats_.add_step(Clock::now());
-      if (stats_.window_due()) publish_statistics(false);
+    while (!finished_ && loop_.barrier().complete()) {
+      loop_.barrier().finish_step();
+      advance();
+      loop_.stats().add_step(Clock::now());
+      if (loop_.stats().window_due()) publish_statistics(false);
       if (++k_ == cfg_.steps) {
         end_run(0);
         return;
@@ -353,16 +296,16 @@ class PlantRun : public dds::LoopListener::Target {
     listener_.notify();
   }
 
-  // The main thread's look at the clock of step k_ (the lock held): what the barrier decided
-  // (lockstep_barrier.h) carried out: the end of the run, the loss of a joint that does not
-  // answer in time, a rejoining controller's resend, the soft warning.
+  // The main thread's look at the clock of step k_ (the lock held): what the barrier decided,
+  // carried out: the end of the run, the loss of a joint that does not answer in time, a
+  // rejoining controller's resend, the soft warning.
   void check_step_clock(Clock::time_point now) {
-    const BarrierActions a = barrier_.check_clock(now);
+    const BarrierActions a = loop_.barrier().check_clock(now);
     if (a.loss_timeout) {
       if (a.end_run) {
         end_run(fail("no command from joint " + joints_of(a.missing) + " for step " +
                      std::to_string(k_) + " within " +
-                     std::to_string(barrier_.params().loss_timeout.count()) +
+                     std::to_string(loop_.barrier().params().loss_timeout.count()) +
                      " ms (faults.on_loss: end)"));
         return;
       }
@@ -372,93 +315,22 @@ class PlantRun : public dds::LoopListener::Target {
           spdlog::warn("plant: joint {}: its restarted controller did not answer step {}", i + 1,
                        k_);
         } else {
-          hold_.lose(i, k_);
+          loop_.hold().lose(i, k_);
         }
       }
       progress();  // the step goes on without them
       return;
     }
-    if (a.resend != 0) republish_joint_states(a.resend);
+    if (a.resend != 0) send_joint_states(a.resend);
     if (a.soft_timeout) {
-      stats_.add_soft_timeout();
+      loop_.stats().add_soft_timeout();
       spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
                    options_.soft_timeout.count());
     }
   }
 
-  static LockstepBarrierParams barrier_params(int n, const PlantNodeOptions& o,
-                                              const PlantConfig& own) {
-    LockstepBarrierParams p;
-    p.joints = n;
-    p.soft_timeout = o.soft_timeout;
-    p.loss_timeout = own.lockstep_timeout_s
-                         ? std::chrono::milliseconds(std::llround(*own.lockstep_timeout_s * 1000.0))
-                         : o.hard_timeout;
-    p.end_run_on_loss = own.safe_hold.end_run_on_loss;
-    return p;
-  }
-
-  // Safe hold and the RK4 step: the torque for [t_k, t_k+1) per joint (safe_hold.h), logged
-  // when a joint changes mode; a lost joint's ownership is released for its next controller.
-  void advance(std::uint64_t k) {
-    const std::uint32_t changed = hold_.apply(k, plant_.state().qdot, tau_);
-    if (changed != 0) report_transitions(changed, k);
-    plant_.step(tau_);
-  }
-
-  void report_transitions(std::uint32_t changed, std::uint64_t k) {
-    for (int i = 0; i < n_; ++i) {
-      if (!(changed & (1u << i))) continue;
-      switch (hold_.mode(i)) {
-        case JointMode::kLost:
-          gate_->release(i + 1);
-          spdlog::warn("plant: joint {} lost at step {} (newest command for step {}): {} applied",
-                       i + 1, k, hold_.last_command_step(i),
-                       fallback_name(own_.safe_hold.fallback));
-          break;
-        case JointMode::kHandover:
-          spdlog::warn("plant: joint {}: controller back at step {}, ramping over {} steps", i + 1,
-                       k, own_.safe_hold.ramp_steps);
-          break;
-        case JointMode::kLive:
-          spdlog::info("plant: joint {}: controller in charge again from step {}", i + 1, k);
-          break;
-      }
-    }
-  }
-
-  // Joints whose partition has at least one command writer matched (its controller).
-  int joint_readers_matched() const {
-    int n = 0;
-    for (fdds::DataWriter* w : joint_writers_) n += publication_matches(w) >= 1 ? 1 : 0;
-    return n;
-  }
-
-  int command_writers_matched() const {
-    int n = 0;
-    for (fdds::DataReader* r : command_readers_) n += subscription_matches(r) >= 1 ? 1 : 0;
-    return n;
-  }
-
-  static std::string joints_of(std::uint32_t mask) {
-    std::string out;
-    for (int i = 0; i < 32; ++i) {
-      if (mask & (1u << i)) out += (out.empty() ? "" : ", ") + std::to_string(i + 1);
-    }
-    return out;
-  }
-
-  void republish_joint_states(std::uint32_t mask) {
-    for (int i = 0; i < n_; ++i) {
-      if (!(mask & (1u << i))) continue;
-      joint_.joint(static_cast<std::uint16_t>(i + 1));
-      joint_.run_id(run_id_);
-      joint_.step(static_cast<std::uint32_t>(k_));
-      joint_.q(q_meas_[i]);
-      joint_.qdot(qdot_meas_[i]);
-      joint_writers_[static_cast<std::size_t>(i)]->write(&joint_);
-    }
-  }
+  // Safe hold and the RK4 step (plant_loop.h), logged when a joint changes mode.
+  void advance() { log_mode_changes(loop_.hold(), loop_.advance(k_), k_, own_.safe_hold); }
 
   // Status of the others: the supervisor gone ends the run (nothing would record it); a lost
   // joint's controller that reports READY again is rejoining (lockstep waits for it). Returns
@@ -466,11 +338,11 @@ class PlantRun : public dds::LoopListener::Target {
   std::string watch_peers() {
     // The recorder's PlantState reader gone (unmatched: its participant's lease ran out) is the
     // supervisor gone as well, whichever of the two Fast DDS reports first.
-    if (publication_matches(state_writer_) < cfg_.plant_state_readers) {
+    if (io_.state_readers_matched() < cfg_.plant_state_readers) {
       return "the supervisor vanished at step " + std::to_string(k_) +
              " (its state reader is gone): run ended (a real drive would brake here)";
     }
-    while (status_watch_->next(peer_, gone_)) {
+    while (io_.status_watch().next(peer_, gone_)) {
       if (!gone_.empty()) {
         if (gone_.name == "supervisor") {
           return "the supervisor vanished at step " + std::to_string(k_) +
@@ -482,8 +354,8 @@ class PlantRun : public dds::LoopListener::Target {
       const std::string who = peer_.participant().to_string();
       if (who.rfind("controller-", 0) == 0 && peer_.state() == msg::PARTICIPANT_READY) {
         const int j = std::atoi(who.c_str() + 11) - 1;
-        if (j >= 0 && j < n_ && hold_.mode(j) == JointMode::kLost) {
-          barrier_.rejoin(j);
+        if (j >= 0 && j < n_ && loop_.hold().mode(j) == JointMode::kLost) {
+          loop_.barrier().rejoin(j);
           spdlog::info("plant: step {}: controller of joint {} is back (pid {})", k_, j + 1,
                        peer_.pid());
         }
@@ -496,54 +368,29 @@ class PlantRun : public dds::LoopListener::Target {
   }
 
   int loop_freerun() {
-    tau_ = JointVector::Zero(n_);
-    const auto p = std::chrono::duration_cast<std::chrono::nanoseconds>(period());
-    timespec next;
-    clock_gettime(CLOCK_MONOTONIC, &next);
+    FreeRunClock clock(std::chrono::duration_cast<std::chrono::nanoseconds>(period()));
+    timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    clock.start(now);
     for (k_ = 0; k_ < cfg_.steps; ++k_) {
       if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
-      drain_events();
-      apply_events(k_);
+      apply_due_events();
       if ((k_ % kPeerWatchSteps) == 0) {  // the others' status (128 ms at 500 Hz)
         if (const std::string why = watch_peers(); !why.empty()) return fail(why);
       }
-      publish_step(k_);
+      send_states();
       // Sleep to the end of the period (absolute: no drift), then apply the newest commands.
-      next.tv_nsec += static_cast<long>(p.count());
-      while (next.tv_nsec >= 1000000000L) {
-        next.tv_nsec -= 1000000000L;
-        ++next.tv_sec;
-      }
-      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
-      timespec now;
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &clock.next_deadline(), nullptr);
       clock_gettime(CLOCK_MONOTONIC, &now);
-      const std::int64_t late_ns =
-          (now.tv_sec - next.tv_sec) * 1000000000LL + (now.tv_nsec - next.tv_nsec);
-      if (late_ns > p.count() / 2) stats_.add_missed_deadline();
-      stats_.add_step(Clock::now());  // the period between wake-ups, as the OS floor's
-      std::uint32_t have = 0;
-      take_commands(k_, have);
-      advance(k_);
-      if (stats_.window_due()) publish_statistics(false);
+      if (clock.missed(now)) loop_.stats().add_missed_deadline();
+      loop_.stats().add_step(Clock::now());  // the period between wake-ups, as the OS floor's
+      for (int channel = 1; channel <= n_; ++channel) take_commands_of(channel);
+      advance();
+      if (loop_.stats().window_due()) publish_statistics(false);
     }
     return 0;
   }
 
-  void publish_statistics(bool whole_run) {
-    msg::LoopStatistics s = stats_.sample(whole_run);
-    s.rejected_wrong_run(static_cast<std::uint32_t>(gate_->count(Rejection::kWrongRun)));
-    s.rejected_joint(static_cast<std::uint32_t>(gate_->count(Rejection::kJoint)));
-    s.rejected_non_finite(static_cast<std::uint32_t>(gate_->count(Rejection::kNonFinite)));
-    s.rejected_over_limit(static_cast<std::uint32_t>(gate_->count(Rejection::kOverLimit)));
-    s.rejected_stale(static_cast<std::uint32_t>(gate_->count(Rejection::kStale)));
-    s.rejected_future(static_cast<std::uint32_t>(gate_->count(Rejection::kFuture)));
-    s.rejected_foreign_writer(static_cast<std::uint32_t>(gate_->count(Rejection::kForeignWriter)));
-    s.participant(whole_run ? "plant-run" : "plant");
-    s.run_id(run_id_);
-    stats_writer_->write(&s);
-  }
-
-  dds::Participant& p_;
   dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
   const contract::RunBasics& cfg_;
@@ -552,31 +399,17 @@ class PlantRun : public dds::LoopListener::Target {
   bool freerun_;
   PlantNodeOptions options_;
   int n_;
-  Plant plant_;
-  Sensor sensor_;
-  SafeHold hold_;
-  LockstepBarrier barrier_;  // lockstep: which joints step k_ awaits, and its clock
-  LoopStatisticsAccumulator stats_;
+  PlantEndpoints io_;
+  PlantLoop loop_;
   bool recorder_drop_warned_ = false;
-  fdds::DataWriter* state_writer_ = nullptr;
-  std::vector<fdds::DataWriter*> joint_writers_;  // [i]: joint i + 1's partition
-  fdds::DataWriter* stats_writer_ = nullptr;
-  std::vector<fdds::DataReader*> command_readers_;  // [i]: joint i + 1's partition
-  fdds::DataReader* event_reader_ = nullptr;
-  fdds::DataReader* status_reader_ = nullptr;
   msg::ParticipantStatus peer_;
-  std::unique_ptr<dds::StatusWatch> status_watch_;
   dds::StatusWatch::Gone gone_;
   bool started_ = false;
   bool joined_late_ = false;
-  std::vector<msg::ScenarioEvent> pending_;
   std::uint64_t k_ = 0;
-  // Lockstep (the listener's lock held for these and barrier_):
-  bool finished_ = false;  // the run ended (result_: 0, or fail's)
+  bool finished_ = false;  // lockstep: the run ended (result_: 0, or fail's); under the lock
   int result_ = 0;
-  JointVector q_meas_, qdot_meas_, tau_;
   std::int64_t published_ns_ = 0;
-  std::unique_ptr<CommandGate> gate_;
   msg::PlantState state_;
   msg::JointState joint_;
   msg::JointCommand command_;

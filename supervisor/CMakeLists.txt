@@ -7,13 +7,13 @@ armloop_library(supervisor_core
           fault_report.cc
   HEADERS run_config.h inprocess_runner.h metrics.h run_record.h record_row.h step_recorder.h
           fault_report.h
-  PUBLIC_DEPS armloop::controller_config armloop::plant_config armloop::run_contract
-              armloop::dds_types)
+  PUBLIC_DEPS armloop::controller_config armloop::plant_config armloop::plant_loop
+              armloop::run_contract armloop::dds_types)
 
 # Files: run directories, reports, record diffs, sweeps.
 armloop_library(supervisor_io
-  SOURCES run_writer.cc run_report.cc record_diff.cc sweep.cc
-  HEADERS run_writer.h run_report.h record_diff.h sweep.h
+  SOURCES run_writer.cc run_summary.cc run_report.cc run_finish.cc step_progress.cc record_diff.cc sweep.cc
+  HEADERS run_writer.h run_summary.h run_report.h run_finish.h step_progress.h record_diff.h sweep.h
   PUBLIC_DEPS supervisor_core
   PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog Threads::Threads)
 target_compile_definitions(supervisor_io PRIVATE
@@ -26,12 +26,12 @@ armloop_executable(armloop
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
-install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
+install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py plot_sweep.py summary_io.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
 
 # The supervisor as a DDS participant: publishes the scenario and events, records every step.
 armloop_library(supervisor_dds
-  SOURCES supervisor_node.cc
-  HEADERS supervisor_node.h
+  SOURCES supervisor_node.cc supervisor_endpoints.cc peer_table.cc
+  HEADERS supervisor_node.h supervisor_endpoints.h peer_table.h
   PUBLIC_DEPS supervisor_io armloop::dds_runtime
   PRIVATE_DEPS spdlog::spdlog)
 

@@ -31,8 +31,10 @@
 #include "supervisor/monitor.h"
 #include "supervisor/record_diff.h"
 #include "supervisor/run_config.h"
+#include "supervisor/run_finish.h"
 #include "supervisor/run_report.h"
 #include "supervisor/run_writer.h"
+#include "supervisor/step_progress.h"
 #include "supervisor/sweep.h"
 
 namespace {
@@ -68,34 +70,31 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   supervisor::RunRecord record;
   supervisor::InProcessOptions options;
   options.true_sensitivity = probe;
-  if (isatty(fileno(stderr)))
-    options.progress = [&](std::uint64_t k) {
-      std::fprintf(stderr, "\r[%3d%%] step %llu/%llu", static_cast<int>(100 * k / cfg.steps),
-                   static_cast<unsigned long long>(k), static_cast<unsigned long long>(cfg.steps));
-      if (k == cfg.steps) std::fprintf(stderr, "\n");
-    };
+  supervisor::StepProgress progress(
+      cfg.steps, supervisor::StepProgress::for_stderr(supervisor::StepProgress::Output::kNone));
+  options.progress = [&](std::uint64_t k) { progress.reached(k); };
   const auto start = std::chrono::steady_clock::now();
   supervisor::run_inprocess(cfg, controllers, record, options);
+  progress.reached(cfg.steps);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   supervisor::RunTiming timing;
   timing.wall_time_s = wall;
   timing.steps_per_second = static_cast<double>(cfg.steps) / wall;
-  const supervisor::RunMetrics metrics = supervisor::compute_metrics(cfg, record);
-  try {
-    supervisor::write_run(out_dir, cfg, mode, record, metrics, timing);
+  const auto save_weights = [&](const std::string& dir) {
     for (int i = 0; i < cfg.joint_count(); ++i) {
       const std::string saved = controller::save_controller_weights(
           cfg.name, cfg.controllers[static_cast<std::size_t>(i)], i,
-          *controllers[static_cast<std::size_t>(i)], out_dir);
+          *controllers[static_cast<std::size_t>(i)], dir);
       if (!saved.empty()) spdlog::info("joint {}: weights saved to {}", i + 1, saved);
     }
+  };
+  try {
+    supervisor::finish_run(out_dir, cfg, mode, record, timing, figures, save_weights);
   } catch (const InputError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
     return cli::kExitFailure;
   }
-  if (figures) supervisor::draw_figures(out_dir);
-  supervisor::print_summary(cfg, metrics, timing, out_dir);
   return cli::kExitOk;
 }
 

@@ -5,21 +5,12 @@ persistence predictor's, per joint ("j1 / j2 / ..."). Reads only summary.json (s
 
     reproduction_table.py RUN_DIR [RUN_DIR ...]
 """
-import json
+import os
 import sys
 
-
-def fail(message):
-    print(message, file=sys.stderr)
-    sys.exit(2)
-
-
-def load(path):
-    try:
-        with open(f"{path}/summary.json") as f:
-            return json.load(f)
-    except (OSError, ValueError) as e:
-        fail(f"reproduction_table.py: {path}/summary.json: {e}")
+sys.dont_write_bytecode = True  # leave no __pycache__ in the source tree
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from summary_io import fail, load  # noqa: E402  (sibling module, installed beside this one)
 
 
 def per_joint(joints, key, scale=1.0, fmt="{:.3f}"):

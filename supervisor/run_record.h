@@ -28,6 +28,15 @@ struct StepRow {
   double payload_kg = 0;
 };
 
+// The kinds of the record's fault events (events.csv), at the step whose torque they first shape.
+inline constexpr const char* kJointLostEvent = "joint_lost";  // value: the newest command's step
+inline constexpr const char* kHandoverEvent = "handover";     // the controller is back: ramp
+inline constexpr const char* kJointLiveEvent = "joint_live";  // the controller's torque, whole
+
+inline bool is_fault_event(const std::string& kind) {
+  return kind == kJointLostEvent || kind == kHandoverEvent || kind == kJointLiveEvent;
+}
+
 struct EventRow {
   std::uint64_t step = 0;
   double t = 0;

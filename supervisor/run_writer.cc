@@ -1,12 +1,9 @@
 #include "supervisor/run_writer.h"
 
 #include <google/protobuf/io/zero_copy_stream_impl.h>
-#include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/delimited_message_util.h>
-#include <google/protobuf/util/json_util.h>
 #include <openssl/evp.h>
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,53 +12,10 @@
 
 #include "common/errors.h"
 #include "idl/record.pb.h"
-#include "supervisor/fault_report.h"
+#include "supervisor/run_summary.h"
 
 namespace armloop::supervisor {
 namespace {
-
-using google::protobuf::ListValue;
-using google::protobuf::Struct;
-using google::protobuf::Value;
-
-Value number(double v) {
-  Value x;
-  if (std::isfinite(v)) {
-    x.set_number_value(v);
-  } else {
-    x.set_null_value(google::protobuf::NULL_VALUE);
-  }
-  return x;
-}
-Value number_or_null(const std::optional<double>& v) {
-  Value x;
-  if (v && std::isfinite(*v)) {
-    x.set_number_value(*v);
-  } else {
-    x.set_null_value(google::protobuf::NULL_VALUE);
-  }
-  return x;
-}
-// {"p50": ..., "p99": ..., "p999": ..., "max": ...}
-Value quantiles(double p50, double p99, double p999, double max) {
-  Value v;
-  auto& f = *v.mutable_struct_value()->mutable_fields();
-  f["p50"] = number(p50);
-  f["p99"] = number(p99);
-  f["p999"] = number(p999);
-  f["max"] = number(max);
-  return v;
-}
-Value text(const std::string& s) {
-  Value x;
-  x.set_string_value(s);
-  return x;
-}
-Value boolean(bool b) {
-  Value x;
-  x.set_bool_value(b);
-  return x;
-}
 
 // %.17g: doubles round-trip exactly, so records can be compared bit for bit.
 void put(std::string& line, double v) {
@@ -216,125 +170,10 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   write_pb(dir + "/record.pb", cfg, mode, rec);
   write_events(dir + "/events.csv", rec);
   const std::string sha = sha256_file(csv);
-
-  Struct summary;
-  auto& f = *summary.mutable_fields();
-  f["scenario"] = text(cfg.name);
-  f["mode"] = text(mode);
-  f["controller"] = text(cfg.controller_label());
-  f["dt"] = number(cfg.dt());
-  f["transient_s"] = number(cfg.transient_s);
-  f["settle_band_rad"] = number(cfg.settle_band_rad);
-  f["steps_expected"] = number(static_cast<double>(rec.steps_expected));
-  f["steps_recorded"] = number(static_cast<double>(rec.steps.size()));
-  f["samples_lost"] = number(static_cast<double>(rec.samples_lost));
-  f["complete"] = boolean(rec.samples_lost == 0 && rec.steps.size() == rec.steps_expected);
-  f["record_sha256"] = text(sha);
-  if (!rec.rejected.empty()) {
-    Value rejected;
-    auto& rf = *rejected.mutable_struct_value()->mutable_fields();
-    for (const auto& [reason, count] : rec.rejected)
-      rf[reason] = number(static_cast<double>(count));
-    f["rejected"] = rejected;
-  }
-  ListValue joints;
-  for (const JointMetrics& j : metrics.joints) {
-    Value v;
-    auto& jf = *v.mutable_struct_value()->mutable_fields();
-    jf["joint"] = number(j.joint);
-    jf["controller"] = text(rec.controller[static_cast<std::size_t>(j.joint - 1)]);
-    jf["rms_error"] = number(j.rms_error);
-    jf["max_abs_error"] = number(j.max_abs_error);
-    jf["max_abs_error_after_transient"] = number(j.max_abs_error_after_transient);
-    jf["final_abs_error"] = number(j.final_abs_error);
-    jf["max_abs_torque"] = number(j.max_abs_torque);
-    jf["torque_total_variation"] = number(j.torque_total_variation);
-    jf["adaptation_active_fraction"] = number(j.adaptation_active_fraction);
-    jf["gain_max_rel_change"] = number(j.gain_max_rel_change);
-    jf["model_rms_error"] = number_or_null(j.model_rms_error);
-    jf["persistence_rms_error"] = number(j.persistence_rms_error);
-    jf["jacobian_sign_agreement"] = number_or_null(j.jacobian_sign_agreement);
-    jf["guard_events"] = number(static_cast<double>(j.guard_events));
-    *joints.add_values() = v;
-  }
-  *f["joints"].mutable_list_value() = joints;
-  ListValue events;
-  for (const EventMetrics& e : metrics.events) {
-    Value v;
-    auto& ef = *v.mutable_struct_value()->mutable_fields();
-    ef["t"] = number(e.t);
-    ef["step"] = number(static_cast<double>(e.step));
-    ef["kind"] = text(e.kind);
-    ef["value"] = number(e.value);
-    ef["settle_time_s"] = number_or_null(e.settle_time_s);
-    *events.add_values() = v;
-  }
-  *f["events"].mutable_list_value() = events;
-  ListValue faults;  // docs/faults.md
-  for (const FaultEntry& e : fault_entries(cfg, rec)) {
-    Value v;
-    auto& ff = *v.mutable_struct_value()->mutable_fields();
-    ff["joint"] = number(e.joint);
-    ff["lost_step"] = number(static_cast<double>(e.lost_step));
-    ff["last_command_step"] = number(static_cast<double>(e.last_command_step));
-    ff["detect_periods"] = number(static_cast<double>(e.detect_periods()));
-    const auto step_or_null = [](const std::optional<std::uint64_t>& s) {
-      return number_or_null(s ? std::optional<double>(static_cast<double>(*s)) : std::nullopt);
-    };
-    ff["handover_step"] = step_or_null(e.handover_step);
-    ff["live_step"] = step_or_null(e.live_step);
-    ff["handover_jump_nm"] = number_or_null(e.handover_jump);
-    ff["scripted"] = boolean(e.scripted);
-    *faults.add_values() = v;
-  }
-  *f["faults"].mutable_list_value() = faults;
-  Value timing_v;
-  auto& tf = *timing_v.mutable_struct_value()->mutable_fields();
-  tf["wall_time_s"] = number(timing.wall_time_s);
-  tf["steps_per_second"] = number(timing.steps_per_second);
-  if (timing.first_step_s) tf["first_step_s"] = number(*timing.first_step_s);
-  if (timing.loop) {
-    const LoopTiming& l = *timing.loop;
-    tf["latency_us"] =
-        quantiles(l.latency_p50_us, l.latency_p99_us, l.latency_p999_us, l.latency_max_us);
-    Value period;
-    auto& pf = *period.mutable_struct_value()->mutable_fields();
-    pf["mean"] = number(l.period_mean_us);
-    pf["stddev"] = number(l.period_stddev_us);
-    pf["max"] = number(l.period_max_us);
-    tf["period_us"] = period;
-    if (mode == "freerun") {
-      tf["jitter_us"] =
-          quantiles(l.jitter_p50_us, l.jitter_p99_us, l.jitter_p999_us, l.jitter_max_us);
-    }
-    tf["missed_deadlines"] = number(static_cast<double>(l.missed_deadlines));
-    tf["soft_timeouts"] = number(static_cast<double>(l.soft_timeouts));
-    tf["max_command_age_steps"] = number(static_cast<double>(l.max_command_age_steps));
-  }
-  if (!timing.processes.empty()) {
-    ListValue processes;
-    for (const ProcessInfo& p : timing.processes) {
-      Value v;
-      auto& pf = *v.mutable_struct_value()->mutable_fields();
-      pf["participant"] = text(p.participant);
-      pf["host"] = text(p.host);
-      pf["pid"] = number(p.pid);
-      pf["startup_s"] = number(p.startup_s);
-      *processes.add_values() = v;
-    }
-    *tf["processes"].mutable_list_value() = processes;
-  }
-  f["timing"] = timing_v;
-
-  std::string json;
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.preserve_proto_field_names = true;
-  if (!google::protobuf::util::MessageToJsonString(summary, &json, options).ok()) {
-    throw InputError(dir + "/summary.json: cannot encode");
-  }
+  const std::string json = summary_json(run_summary(cfg, mode, rec, metrics, timing, sha));
   auto out = open_out(dir + "/summary.json");
   out << json;
+  if (!out) throw InputError(dir + "/summary.json: write failed");
   return sha;
 }
 

@@ -44,8 +44,9 @@ struct RunTiming {
 // em, eu, sens_model, sens_true; payload_kg).
 std::string record_csv_header(int joint_count);
 
-// Writes every file into `dir` (created if needed). Returns the SHA-256 of record.csv, which
-// summary.json also carries. Throws InputError naming the file on I/O failure.
+// Writes every file into `dir` (created if needed); summary.json is run_summary()'s
+// (supervisor/run_summary.h). Returns the SHA-256 of record.csv, which summary.json also carries.
+// Throws InputError naming the file on I/O failure.
 std::string write_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
                       const RunRecord& record, const RunMetrics& metrics, const RunTiming& timing);
 

@@ -5,37 +5,10 @@
 #include <stdexcept>
 
 #include "common/errors.h"
-#include "supervisor/fault_report.h"
+#include "plant_service/rejection_counts.h"
+#include "supervisor/record_row.h"
 
 namespace armloop::supervisor {
-
-namespace {
-
-// A row before anything arrived: no diagnostics (NaN, as controller::JointOutput's defaults), no
-// torque (NaN); the values of joint_row(0, 0, 0, 0, 0, kNoValue, JointOutput{}) in
-// supervisor/loop_parts.h, which the in-process record is built with.
-JointRow empty_row() {
-  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // controller::kNoValue
-  JointRow row;
-  row.q = 0;
-  row.qdot = 0;
-  row.q_meas = 0;
-  row.qdot_meas = 0;
-  row.q_d = 0;
-  row.q_hat = kNone;
-  row.u = kNone;
-  row.k1 = kNone;
-  row.k2 = kNone;
-  row.k3 = kNone;
-  row.adapt = false;
-  row.e_m = kNone;
-  row.e_u = kNone;
-  row.sens_model = kNone;
-  row.sens_true = kNone;
-  return row;
-}
-
-}  // namespace
 
 StepRecorder::StepRecorder(const RecorderSpec& spec)
     : spec_(spec), n_(spec.joints), gate_(spec.joints, spec.run_id, spec.torque_limit, true) {
@@ -47,7 +20,8 @@ StepRecorder::StepRecorder(const RecorderSpec& spec)
   const auto n = static_cast<std::size_t>(n_);
   // Every step's samples, allocated once: state 0..N (N carries the last torque).
   steps_.resize(steps + 1);
-  rows_.assign(steps * n, empty_row());
+  rows_.assign(steps * n,
+               joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{}));
   last_command_steps_.resize((steps + 1) * n);
   command_torques_.resize(steps * n);
   guard_events_.assign(n, {0, 0});
@@ -182,13 +156,7 @@ RunRecord StepRecorder::take_record(const contract::Reference& reference,
   for (const auto& [step, count] : guard_events_) rec.guard_events.push_back(count);
   if (run_stats_) {
     const msg::LoopStatistics& s = *run_stats_;
-    rec.rejected = {{"wrong_run", s.rejected_wrong_run()},
-                    {"joint", s.rejected_joint()},
-                    {"non_finite", s.rejected_non_finite()},
-                    {"over_limit", s.rejected_over_limit()},
-                    {"stale", s.rejected_stale()},
-                    {"future", s.rejected_future()},
-                    {"foreign_writer", s.rejected_foreign_writer()}};
+    rec.rejected = plant::rejections_of(s);
   }
   JointVector q_d;
   add_fault_events(rec);

@@ -39,7 +39,11 @@ armloop_test(command_gate_test SOURCES plant_service/command_gate_test.cc
 armloop_test(safe_hold_test SOURCES plant_service/safe_hold_test.cc
              DEPS armloop::plant_core LABELS unit)
 armloop_test(lockstep_barrier_test SOURCES plant_service/lockstep_barrier_test.cc
-             DEPS armloop::plant_core LABELS unit)
+             DEPS armloop::plant_loop LABELS unit)
+armloop_test(plant_loop_test SOURCES plant_service/plant_loop_test.cc
+             DEPS armloop::plant_loop LABELS unit)
+armloop_test(freerun_clock_test SOURCES plant_service/freerun_clock_test.cc
+             DEPS armloop::plant_loop LABELS unit)
 armloop_test(plant_config_test SOURCES plant_service/plant_config_test.cc
              DEPS armloop::plant_config LABELS unit)
 armloop_test(scenario_file_test SOURCES run_contract/scenario_file_test.cc
@@ -47,7 +51,7 @@ armloop_test(scenario_file_test SOURCES run_contract/scenario_file_test.cc
 armloop_test(run_basics_test SOURCES run_contract/run_basics_test.cc
              DEPS armloop::run_contract LABELS unit)
 armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
-             DEPS armloop::plant_node LABELS unit)
+             DEPS armloop::plant_loop LABELS unit)
 
 armloop_test(run_config_test SOURCES supervisor/run_config_test.cc
              DEPS armloop::supervisor_io LABELS unit)
@@ -59,6 +63,8 @@ armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
              DEPS armloop::supervisor_core LABELS unit)
 armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              DEPS armloop::supervisor_core LABELS unit)
+armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
+             DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -88,6 +94,15 @@ armloop_test(computed_torque_test SOURCES controller_service/computed_torque_tes
              DEPS armloop::controller_core LABELS unit)
 armloop_test(controller_config_test SOURCES controller_service/controller_config_test.cc
              DEPS armloop::controller_config LABELS unit)
+# The controller node's protocol, pure; allocation_counter.cc counts operator new in the binary.
+armloop_test(step_responder_test SOURCES controller_service/step_responder_test.cc
+             controller_service/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
+armloop_test(checkpoint_keeper_test SOURCES controller_service/checkpoint_keeper_test.cc
+             controller_service/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
+armloop_test(command_faults_test SOURCES controller_service/command_faults_test.cc
+             controller_service/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
+armloop_test(plant_watch_test SOURCES controller_service/plant_watch_test.cc
+             DEPS armloop::controller_config LABELS unit)
 
 add_test(NAME plant_sim_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plant_service/plant_sim_cli_test.sh
@@ -101,6 +116,19 @@ add_test(NAME table_scripts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/table_scripts_test.sh
                  $<TARGET_FILE:armloop> ${PROJECT_SOURCE_DIR})
 set_tests_properties(table_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
+
+# summary.json's schema (idl/summary.proto): the typed summary, and every key a script or test
+# script reads from a summary.json is a key path of the schema.
+armloop_test(run_summary_test SOURCES supervisor/run_summary_test.cc
+             DEPS armloop::supervisor_io LABELS unit)
+add_executable(summary_key_paths supervisor/summary_key_paths_main.cc)
+target_link_libraries(summary_key_paths PRIVATE armloop::supervisor_io)
+armloop_warnings(summary_key_paths)
+add_dependencies(unit_tests summary_key_paths)
+add_test(NAME summary_keys
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/summary_keys_test.py
+                 $<TARGET_FILE:summary_key_paths> ${PROJECT_SOURCE_DIR})
+set_tests_properties(summary_keys PROPERTIES LABELS "lint" TIMEOUT 60)
 
 # find_package(armloop) from an installed tree, by a tiny consumer project.
 add_test(NAME install_consumer

@@ -1,0 +1,56 @@
+// The plant's DDS endpoints for one run (docs/interfaces.md: topics, partitions, QoS): PlantState
+// and each joint's JointState out, each joint's JointCommands in (one reader per joint's
+// partition: access control grants controller i that partition only), the supervisor's events
+// in, LoopStatistics out, the others' status in. No run logic: plant_node.cc drives them.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "idl/armloopPubSubTypes.h"
+
+namespace armloop::plant {
+
+namespace fdds = eprosima::fastdds::dds;
+
+class PlantEndpoints {
+ public:
+  // `period`: free-run's step (its readers' and writers' deadline is 3 periods); 0 in lockstep.
+  PlantEndpoints(dds::Participant& p, int joints, std::chrono::microseconds period);
+
+  // Matched right now: joints whose partition has a command writer (its controller) and a
+  // joint-state reader, and readers of PlantState (the recorder, centralized controllers).
+  int command_writers_matched() const;
+  int joint_readers_matched() const;
+  int state_readers_matched() const;
+  // "command writers a/n, joint-state readers b/n, plant-state readers c/m" for a readiness error.
+  std::string matches(int state_readers_expected) const;
+
+  // Writers take the sample by reference: DDS serializes it, never keeps or changes it.
+  void write_joint_state(int joint0, msg::JointState& s);
+  // False when a reliable reader held the keep-all history full for max_blocking_time.
+  bool write_state(msg::PlantState& s);
+  void write_statistics(msg::LoopStatistics& s);
+  // Waits (bounded) until the last state and statistics are acknowledged.
+  void flush(std::chrono::seconds timeout);
+
+  const std::vector<fdds::DataReader*>& command_readers() const { return command_readers_; }
+  fdds::DataReader* event_reader() const { return event_reader_; }
+  dds::StatusWatch& status_watch() { return *status_watch_; }
+
+ private:
+  fdds::DataWriter* state_writer_ = nullptr;
+  std::vector<fdds::DataWriter*> joint_writers_;  // [i]: joint i + 1's partition
+  fdds::DataWriter* stats_writer_ = nullptr;
+  std::vector<fdds::DataReader*> command_readers_;  // [i]: joint i + 1's partition
+  fdds::DataReader* event_reader_ = nullptr;
+  fdds::DataReader* status_reader_ = nullptr;
+  std::unique_ptr<dds::StatusWatch> status_watch_;
+};
+
+}  // namespace armloop::plant

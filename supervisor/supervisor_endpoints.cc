@@ -1,0 +1,90 @@
+#include "supervisor/supervisor_endpoints.h"
+
+#include <spdlog/spdlog.h>
+
+#include "common/dds_topics.h"
+
+namespace armloop::supervisor {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+SupervisorEndpoints::SupervisorEndpoints(dds::Participant& p, std::uint64_t run_id, int joints)
+    : run_id_(run_id), n_(joints) {
+  scenario_writer_ =
+      p.writer(p.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic), dds::durable_writer_qos());
+  event_writer_ =
+      p.writer(p.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic), dds::event_writer_qos());
+  status_reader_ = p.reader(p.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
+                            dds::status_reader_qos());
+  status_watch_ = std::make_unique<dds::StatusWatch>(status_reader_);
+  state_reader_ = p.reader(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
+                           dds::loop_reader_qos(true));
+  command_reader_ = p.reader(p.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
+                             dds::loop_reader_qos(true), dds::kEveryJointPartition);
+  checkpoint_reader_ = p.reader(p.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
+                                dds::durable_reader_qos());
+  store_writer_ = p.writer(p.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic),
+                           dds::durable_writer_qos());
+  stats_reader_ = p.reader(p.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
+                           dds::loop_reader_qos(true));
+}
+
+void SupervisorEndpoints::write_scenario(msg::RunScenario& s) { scenario_writer_->write(&s); }
+
+void SupervisorEndpoints::write_event(msg::EventKind kind, std::uint64_t step, double value) {
+  msg::ScenarioEvent e;
+  e.run_id(run_id_);
+  e.event_id(++event_id_);
+  e.kind(kind);
+  e.effective_step(static_cast<std::uint32_t>(step));
+  e.value(value);
+  e.joint(0);
+  event_writer_->write(&e);
+}
+
+bool SupervisorEndpoints::drain(StepRecorder& recorder) {
+  bool any = false;
+  while (dds::take_valid(state_reader_, state_)) {
+    any = true;
+    recorder.take_state(state_);
+  }
+  fdds::SampleInfo info;
+  while (command_reader_->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) continue;
+    any = true;
+    recorder.take_command(command_, dds::writer_id(info.publication_handle));
+  }
+  msg::LoopStatistics st;
+  while (dds::take_valid(stats_reader_, st)) recorder.take_statistics(st);
+  take_checkpoints();
+  return any;
+}
+
+// Keeps each joint's latest checkpoint and serves it on the durable store topic, so that it
+// outlives the controller that wrote it (a restarted controller resumes from it).
+void SupervisorEndpoints::take_checkpoints() {
+  while (dds::take_valid(checkpoint_reader_, checkpoint_)) {
+    if (checkpoint_.run_id() != run_id_ || checkpoint_.joint() < 1 || checkpoint_.joint() > n_) {
+      continue;
+    }
+    if (!checkpoint_.checkpoint_text().empty()) {
+      checkpoints_[checkpoint_.joint() - 1] = checkpoint_.checkpoint_text();
+    }
+    store_writer_->write(&checkpoint_);
+  }
+}
+
+void SupervisorEndpoints::poll_status(PeerTable& peers) {
+  msg::ParticipantStatus s;
+  dds::StatusWatch::Gone gone;
+  while (status_watch_->next(s, gone)) {
+    if (!gone.empty()) {
+      peers.gone(gone.name, gone.instance);
+    } else if (!peers.take(s)) {
+      spdlog::warn("supervisor: a second plant process (pid {}) showed up; the run keeps pid {}",
+                   s.pid(), peers.last(0)->pid());
+    }
+  }
+}
+
+}  // namespace armloop::supervisor

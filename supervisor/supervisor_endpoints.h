@@ -1,0 +1,60 @@
+// The supervisor's DDS endpoints for one run (docs/interfaces.md: topics, partitions, QoS): the
+// scenario and its events out; PlantState, every joint's commands (all partitions) and the
+// plant's LoopStatistics in, into the recorder; the others' status in, into the peer table; the
+// controllers' checkpoints in, kept and served again on the durable store topic. No run logic:
+// supervisor_node.cc drives them.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "common/dds_participant.h"
+#include "common/dds_status.h"
+#include "idl/armloopPubSubTypes.h"
+#include "supervisor/peer_table.h"
+#include "supervisor/step_recorder.h"
+
+namespace armloop::supervisor {
+
+namespace fdds = eprosima::fastdds::dds;
+
+class SupervisorEndpoints {
+ public:
+  SupervisorEndpoints(dds::Participant& p, std::uint64_t run_id, int joints);
+
+  void write_scenario(msg::RunScenario& s);
+  // Event `kind` for `step` (the next event id, this run).
+  void write_event(msg::EventKind kind, std::uint64_t step, double value);
+
+  // Every sample received since the last call into the recorder: states, then commands (with
+  // their writer's id: the recorder replays the plant's gate), then the plant's statistics, then
+  // checkpoints (kept, served again). True if a state or command arrived.
+  bool drain(StepRecorder& recorder);
+  // Every status sample and departure into the peer table (a second plant process is warned of).
+  void poll_status(PeerTable& peers);
+  // Each joint's latest checkpoint text received (0-based joint), kept after its controller went.
+  const std::map<int, std::string>& checkpoints() const { return checkpoints_; }
+  void take_checkpoints();
+
+ private:
+  std::uint64_t run_id_;
+  int n_;
+  std::uint64_t event_id_ = 0;
+  fdds::DataWriter* scenario_writer_ = nullptr;
+  fdds::DataWriter* event_writer_ = nullptr;
+  fdds::DataReader* status_reader_ = nullptr;
+  std::unique_ptr<dds::StatusWatch> status_watch_;
+  fdds::DataReader* state_reader_ = nullptr;
+  fdds::DataReader* command_reader_ = nullptr;
+  fdds::DataReader* checkpoint_reader_ = nullptr;
+  fdds::DataWriter* store_writer_ = nullptr;
+  fdds::DataReader* stats_reader_ = nullptr;
+  std::map<int, std::string> checkpoints_;
+  msg::PlantState state_;
+  msg::JointCommand command_;
+  msg::JointCheckpoint checkpoint_;
+};
+
+}  // namespace armloop::supervisor
