@@ -99,6 +99,30 @@ int run_service(const std::string& name, const std::function<int()>& body) {
   }
 }
 
+int run_service(const std::string& name, const RealtimeOptions& rt,
+                const std::function<int()>& body) {
+  return run_service(name, [&] {
+    apply_realtime(rt);
+    return body();
+  });
+}
+
+void add_timeout_s(CLI::App& app, const std::string& flag, std::chrono::milliseconds& timeout,
+                   const std::string& help) {
+  app.add_option_function<int>(
+         flag, [&timeout](int s) { timeout = std::chrono::seconds(s); }, help)
+      ->check(CLI::PositiveNumber)
+      ->default_str(std::to_string(timeout.count() / 1000));
+}
+
+void add_timeout_ms(CLI::App& app, const std::string& flag, std::chrono::milliseconds& timeout,
+                    const std::string& help) {
+  app.add_option_function<int>(
+         flag, [&timeout](int ms) { timeout = std::chrono::milliseconds(ms); }, help)
+      ->check(CLI::PositiveNumber)
+      ->default_str(std::to_string(timeout.count()));
+}
+
 namespace {
 const std::chrono::steady_clock::time_point g_process_start = std::chrono::steady_clock::now();
 }  // namespace

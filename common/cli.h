@@ -28,6 +28,13 @@ void apply_log_level(const std::string& level);
 // The flags every DDS service shares: --domain (0..232) and --profile.
 void add_dds_flags(CLI::App& app, int& domain, std::string& profile);
 
+// A service's timeout flag, positive, in whole seconds (`--ready-timeout-s`) or milliseconds
+// (`--soft-timeout-ms`), written into `timeout`; its current value is the default shown.
+void add_timeout_s(CLI::App& app, const std::string& flag, std::chrono::milliseconds& timeout,
+                   const std::string& help);
+void add_timeout_ms(CLI::App& app, const std::string& flag, std::chrono::milliseconds& timeout,
+                    const std::string& help);
+
 // A service's body after parsing: installs the SIGINT/SIGTERM stop handlers and runs `body`,
 // turning a ConfigError into exit 2 and any other exception into exit 1, logged with `name`.
 int run_service(const std::string& name, const std::function<int()>& body);
@@ -43,6 +50,9 @@ void add_realtime_flags(CLI::App& app, RealtimeOptions& rt);
 // Applies `rt` if enabled. Throws std::runtime_error naming the call and the reason (EPERM: run
 // as root, or grant CAP_SYS_NICE and an RLIMIT_RTPRIO / memlock limit).
 void apply_realtime(const RealtimeOptions& rt);
+// run_service with real-time scheduling applied first (before any DDS participant exists).
+int run_service(const std::string& name, const RealtimeOptions& rt,
+                const std::function<int()>& body);
 
 // When this process started (taken during static initialization, before main): start-up times
 // (ready, first step) count from here.

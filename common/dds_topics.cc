@@ -18,37 +18,37 @@ void reliable(Qos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
 }
 
+// Reliable, transient-local, the newest sample kept: what a late joiner must still get (the
+// scenario, a checkpoint, a status). The writer's and the reader's the same.
+template <class Qos>
+Qos durable(Qos qos) {
+  reliable(qos);
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+// Every event kept (keep all): the plant must hold each before it sees the run start.
+template <class Qos>
+Qos keep_all(Qos qos) {
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  return qos;
+}
+
+// The status writer's and reader's liveliness: a process is gone once its lease runs out.
+template <class Qos>
+void status_liveliness(Qos& qos) {
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = duration(kStatusLease);
+}
+
 }  // namespace
 
-fdds::DataWriterQos durable_writer_qos() {
-  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-  reliable(qos);
-  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  return qos;
-}
-
-fdds::DataReaderQos durable_reader_qos() {
-  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  reliable(qos);
-  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  return qos;
-}
-
-fdds::DataWriterQos event_writer_qos() {
-  fdds::DataWriterQos qos = durable_writer_qos();
-  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  return qos;
-}
-
-fdds::DataReaderQos event_reader_qos() {
-  fdds::DataReaderQos qos = durable_reader_qos();
-  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  return qos;
-}
+fdds::DataWriterQos durable_writer_qos() { return durable(fdds::DATAWRITER_QOS_DEFAULT); }
+fdds::DataReaderQos durable_reader_qos() { return durable(fdds::DATAREADER_QOS_DEFAULT); }
+fdds::DataWriterQos event_writer_qos() { return keep_all(durable_writer_qos()); }
+fdds::DataReaderQos event_reader_qos() { return keep_all(durable_reader_qos()); }
 
 fdds::DataWriterQos loop_writer_qos() {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
@@ -123,16 +123,14 @@ fdds::DataReaderQos loop_reader_qos(bool keep_all) {
 
 fdds::DataWriterQos status_writer_qos() {
   fdds::DataWriterQos qos = durable_writer_qos();
-  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  qos.liveliness().lease_duration = duration(kStatusLease);
+  status_liveliness(qos);
   qos.liveliness().announcement_period = duration(kStatusLease / 4);
   return qos;
 }
 
 fdds::DataReaderQos status_reader_qos() {
   fdds::DataReaderQos qos = durable_reader_qos();
-  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-  qos.liveliness().lease_duration = duration(kStatusLease);
+  status_liveliness(qos);
   return qos;
 }
 

@@ -1,16 +1,32 @@
 #include "controller_service/controller_config.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <utility>
 
 #include "common/errors.h"
+#include "controller_service/controller_params.h"
 
 namespace armloop::controller {
 namespace {
 
 namespace pb = ::armloop::scenario;
 using contract::FieldCheck;
-using contract::finite_positive;
+using contract::ParamReader;
+using contract::ParamSpec;
+
+// The parameters this file reads (controller_params.h).
+constexpr const ParamSpec& kOmega = params::kPidGains["omega_rad_s"];
+constexpr const ParamSpec& kInertia = params::kPidGains["nominal_inertia"];
+constexpr const ParamSpec* kGain[3] = {&params::kPidGains["k1"], &params::kPidGains["k2"],
+                                       &params::kPidGains["k3"]};
+constexpr const ParamSpec& kCtOmega = params::kComputedTorque["omega_rad_s"];
+constexpr const ParamSpec& kCtPayload = params::kComputedTorque["nominal_payload_kg"];
+constexpr const ParamSpec& kVariant = params::kNeuroPid["variant"];
+constexpr const ParamSpec& kLoadWeights = params::kNeuroPid["load_weights"];
+constexpr const ParamSpec& kSaveWeights = params::kNeuroPid["save_weights"];
 
 // Which `controller` entry serves each joint: its own, else the joint-0 entry.
 struct Entries {
@@ -49,7 +65,15 @@ Entries index_entries(const pb::Scenario& s, int n, const FieldCheck& r) {
   return e;
 }
 
-// The neuro-PID's named options and scales (scenario.proto: NeuroPid.option, .scale).
+// "gain_sign, gain_form, ...": a key table's keys, for messages.
+std::string keys_of(const contract::ParamTable& table) {
+  std::string keys;
+  for (const ParamSpec& s : table) keys += (keys.empty() ? "" : ", ") + std::string(s.field);
+  return keys;
+}
+
+// The neuro-PID's named options and scales (scenario.proto: NeuroPid.option, .scale; the keys in
+// controller_params.h).
 void apply_neuro_options(const pb::NeuroPid& np, NeuroPidParams& q) {
   for (const auto& [key, value] : np.option()) {
     if (key == "gain_sign")
@@ -77,29 +101,17 @@ void apply_neuro_options(const pb::NeuroPid& np, NeuroPidParams& q) {
       }
       q.normalized_units = value == "normalized";
     } else {
-      throw ConfigError("unknown option '" + key +
-                        "' (gain_sign, gain_form, hidden_rule, predictor, sensitivity, "
-                        "stop_rule, takeover, units, surface_time)");
+      throw ConfigError("unknown option '" + key + "' (" + keys_of(params::kNeuroPidOption) + ")");
     }
   }
   for (const auto& [key, value] : np.scale()) {
-    if (key == "error_scale")
-      q.error_scale = value;
-    else if (key == "output_scale")
-      q.output_scale = value;
-    else if (key == "qdot_scale")
-      q.qdot_scale = value;
-    else if (key == "q_scale")
-      q.q_scale = value;
-    else if (key == "theta_min")
-      q.theta_min = value;
-    else if (key == "theta_max")
-      q.theta_max = value;
-    else {
-      throw ConfigError("unknown scale '" + key +
-                        "' (error_scale, output_scale, qdot_scale, q_scale, theta_min, "
-                        "theta_max)");
+    const auto* scale =
+        std::find_if(std::begin(params::kNeuroScales), std::end(params::kNeuroScales),
+                     [&](const auto& s) { return key == s.spec.field; });
+    if (scale == std::end(params::kNeuroScales)) {
+      throw ConfigError("unknown scale '" + key + "' (" + keys_of(params::kNeuroPidScale) + ")");
     }
+    q.*scale->member = value;
   }
 }
 
@@ -119,14 +131,9 @@ class JointResolver {
         break;
       case pb::JointController::kComputedTorque: {
         spec.kind = ControllerSpec::Kind::kComputedTorque;
-        const auto& ct = c.computed_torque();
-        spec.ct_omega = ct.has_omega_rad_s() ? ct.omega_rad_s() : 20.0;
-        spec.ct_nominal_payload = ct.has_nominal_payload_kg() ? ct.nominal_payload_kg() : 0.0;
-        r_.check(finite_positive(spec.ct_omega), s_, "controller",
-                 p_ + ".computed_torque.omega_rad_s",
-                 "must be > 0, got " + FieldCheck::num(spec.ct_omega), ci_);
-        r_.check(std::isfinite(spec.ct_nominal_payload) && spec.ct_nominal_payload >= 0.0, s_,
-                 "controller", p_ + ".computed_torque.nominal_payload_kg", "must be >= 0 kg", ci_);
+        const ParamReader ct = reader(c.computed_torque(), p_ + ".computed_torque");
+        spec.ct_omega = ct.read<double>(kCtOmega);
+        spec.ct_nominal_payload = ct.read<double>(kCtPayload);
         break;
       }
       case pb::JointController::kNeuroPid:
@@ -139,33 +146,38 @@ class JointResolver {
   }
 
  private:
+  // The parameters of `m` at `path`; one the file leaves unset is named at the entry's line.
+  ParamReader reader(const google::protobuf::Message& m, const std::string& path) const {
+    ParamReader rd(r_, m, path, {std::numeric_limits<double>::quiet_NaN(), b_.joint_count()});
+    rd.in_element(s_, "controller", ci_);
+    return rd;
+  }
+
   // K1..K3 by a triple pole at ω on the nominal inertia (pid_gains.h), each overridable.
   std::pair<PidGains, double> gains_of(const pb::PidGains& g, const std::string& gp) const {
-    const double omega = g.has_omega_rad_s() ? g.omega_rad_s() : 20.0;
-    const double inertia = g.has_nominal_inertia() ? g.nominal_inertia() : b_.nominal_inertia[j_];
-    r_.check(finite_positive(omega), s_, "controller", gp + ".omega_rad_s",
-             "must be > 0, got " + FieldCheck::num(omega), ci_);
-    r_.check(finite_positive(inertia), s_, "controller", gp + ".nominal_inertia",
-             "must be > 0 kg·m², got " + FieldCheck::num(inertia), ci_);
+    const ParamReader rd = reader(g, gp);
+    const double omega = rd.read<double>(kOmega);
+    const double inertia = rd.get<double>(kInertia).value_or(b_.nominal_inertia[j_]);
+    rd.check(kInertia, inertia);  // the file's, or the computed default
     PidGains k = triple_pole_gains(inertia, omega, b_.dt());
-    if (g.has_k1()) k[0] = g.k1();
-    if (g.has_k2()) k[1] = g.k2();
-    if (g.has_k3()) k[2] = g.k3();
+    for (int i = 0; i < 3; ++i) {
+      if (const auto ki = rd.read_optional<double>(*kGain[i])) k[i] = *ki;
+    }
     r_.check(k.allFinite(), s_, "controller", gp, "gains must be finite", ci_);
     return {k, inertia};
   }
 
   void neuro(const pb::NeuroPid& np, ControllerSpec& spec) const {
     spec.kind = ControllerSpec::Kind::kNeuroPid;
-    const std::string variant = np.variant().empty() ? "paper" : np.variant();
     const std::string np_path = p_ + ".neuro_pid";
+    const ParamReader rd = reader(np, np_path);
+    const std::string variant = rd.read<std::string>(kVariant);
     if (variant == "paper") {
       spec.neuro = NeuroPidParams::paper();
     } else if (variant == "normalized") {
       spec.neuro = NeuroPidParams::normalized();
     } else {
-      r_.fail(s_, "controller", ci_, np_path + ".variant",
-              "unknown variant '" + variant + "' (paper or normalized)");
+      rd.fail(kVariant, "unknown variant '" + variant + "' (paper or normalized)");
     }
     NeuroPidParams& q = spec.neuro;
     const auto [k0, inertia] = gains_of(np.initial_gains(), np_path + ".initial_gains");
@@ -174,23 +186,20 @@ class JointResolver {
     q.nominal_inertia = inertia;
     q.dt = b_.dt();
     q.seed = b_.seed * 1000003ULL + static_cast<std::uint64_t>(j_ + 1);
-    if (np.has_lambda_m()) q.lambda_m = np.lambda_m();
-    if (np.has_lambda_u()) q.lambda_u = np.lambda_u();
-    if (np.has_lambda_h()) q.lambda_h = np.lambda_h();
-    if (np.has_alpha_m()) q.alpha_m = np.alpha_m();
-    if (np.has_beta_m()) q.beta_m = np.beta_m();
-    if (np.has_alpha_u()) q.alpha_u = np.alpha_u();
-    if (np.has_delta()) q.delta = np.delta();
-    if (np.has_eta()) q.eta = np.eta();
-    if (np.has_rho()) q.rho = np.rho();
-    if (np.has_stop_model_band()) q.stop_model_band = np.stop_model_band();
-    if (np.has_stop_error_band()) q.stop_error_band = np.stop_error_band();
-    if (np.has_init_weight_scale()) q.init_weight_scale = np.init_weight_scale();
+    // The learning constants the file sets replace the variant's preset.
+    for (const auto& c : params::kNeuroConstants) {
+      if (const auto v = rd.get<double>(c.spec)) q.*c.member = *v;
+    }
     try {
       apply_neuro_options(np, q);
       q.validate();
     } catch (const ConfigError& e) {
       r_.fail(s_, "controller", ci_, np_path, e.what());
+    }
+    // validate() checks the table's bounds first, with its own words (tests pin them); the
+    // tables' check of what the file set stays, should the two ever part.
+    for (const auto& c : params::kNeuroConstants) {
+      if (rd.has(c.spec)) rd.check(c.spec, q.*c.member);
     }
     // "{joint}" in a path stands for the joint number, so one entry serves every joint.
     const auto per_joint_path = [this](std::string path) {
@@ -200,8 +209,9 @@ class JointResolver {
       }
       return path;
     };
-    spec.load_weights = r_.path_of(per_joint_path(np.load_weights()));
-    spec.save_weights = per_joint_path(np.save_weights());  // relative to the run directory
+    spec.load_weights = r_.path_of(per_joint_path(rd.get<std::string>(kLoadWeights).value_or("")));
+    // Relative to the run directory.
+    spec.save_weights = per_joint_path(rd.get<std::string>(kSaveWeights).value_or(""));
   }
 
   const pb::Scenario& s_;

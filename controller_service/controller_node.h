@@ -2,6 +2,11 @@
 // JointState (its joint's DDS partition), plus the scenario; writes its JointCommand (with the
 // step's diagnostics inside) every step, and its learned weights (JointCheckpoint) at the end. The
 // centralized baseline computed_torque also reads PlantState (the whole arm), as it must.
+//
+// The node holds the DDS entities, the threads and the logging; what it decides is in pure classes
+// with their own unit tests (tests/controller_service/): the answer to a state (StepResponder), the
+// checkpoints and the resume point (CheckpointKeeper), the scripted drop and delay windows
+// (CommandFaults), and what the plant's status means for the run (PlantWatch).
 #pragma once
 
 #include <chrono>

@@ -16,30 +16,18 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
   plant::PlantNodeOptions o;
-  int scenario_s = 30, ready_s = 30, soft_ms = 100, hard_ms = 5000;
   cli::add_dds_flags(app, o.domain, o.profile);
   cli::RealtimeOptions rt;
   cli::add_realtime_flags(app, rt);
-  app.add_option("--scenario-timeout-s", scenario_s, "How long to wait for the scenario")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--ready-timeout-s", ready_s, "How long to wait for every controller to match")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--soft-timeout-ms", soft_ms, "Lockstep: warn when a step waits longer")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--hard-timeout-ms", hard_ms, "Lockstep: end the run when a step waits longer")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  cli::add_timeout_s(app, "--scenario-timeout-s", o.scenario_timeout,
+                     "How long to wait for the scenario");
+  cli::add_timeout_s(app, "--ready-timeout-s", o.ready_timeout,
+                     "How long to wait for every controller to match");
+  cli::add_timeout_ms(app, "--soft-timeout-ms", o.soft_timeout,
+                      "Lockstep: warn when a step waits longer");
+  cli::add_timeout_ms(app, "--hard-timeout-ms", o.hard_timeout,
+                      "Lockstep: end the run when a step waits longer");
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
-  o.scenario_timeout = std::chrono::seconds(scenario_s);
-  o.ready_timeout = std::chrono::seconds(ready_s);
-  o.soft_timeout = std::chrono::milliseconds(soft_ms);
-  o.hard_timeout = std::chrono::milliseconds(hard_ms);
-  return cli::run_service("armloop-plant", [&] {
-    cli::apply_realtime(rt);
-    return plant::run_plant_node(o);
-  });
+  return cli::run_service("armloop-plant", rt, [&] { return plant::run_plant_node(o); });
 }

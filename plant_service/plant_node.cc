@@ -71,14 +71,12 @@ void log_mode_changes(const SafeHold& hold, std::uint32_t changed, std::uint64_t
 }
 
 // One run of the plant, from the received scenario to the last step: the DDS side of PlantLoop
-// (plant_loop.h, pure), over the plant's endpoints (plant_endpoints.h).
-//
-// Lockstep steps inside the command readers' listener (common/loop_listener.h): the receive
-// thread that takes the last command of step k advances the arm and publishes state k + 1, so no
-// thread is woken in between. The main thread keeps the clock, under the listener's lock: the
-// soft and loss timeouts, a rejoining controller's resends, the stop signal (the barrier decides,
-// lockstep_barrier.h). Free-run keeps its period on the main thread and takes the commands there.
-class PlantRun : public dds::LoopListener::Target {
+// (plant_loop.h, pure), over the plant's endpoints (plant_endpoints.h). It offers the steps'
+// parts; LockstepDriver (below) sequences them in lockstep, loop_freerun on the wall clock (its
+// period on the main thread, the commands taken there at the end of each period).
+class LockstepDriver;
+
+class PlantRun {
  public:
   PlantRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
            const contract::ReceivedScenario& rs, const PlantConfig& own,
@@ -98,51 +96,12 @@ class PlantRun : public dds::LoopListener::Target {
     state_.plant_run_id((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
   }
 
-  int run() {
-    // Ready: every controller's command writer and state reader, and the supervisor, matched.
-    const bool matched = dds::wait_until(
-        [&] {
-          return io_.command_writers_matched() == n_ && io_.joint_readers_matched() == n_ &&
-                 io_.state_readers_matched() >= cfg_.plant_state_readers;
-        },
-        [] { return stop_requested(); }, options_.ready_timeout);
-    if (!matched) {
-      return fail(stop_requested() ? "stopped before the run started"
-                                   : "not every controller matched within " +
-                                         std::to_string(options_.ready_timeout.count() / 1000) +
-                                         " s: " + io_.matches(cfg_.plant_state_readers));
-    }
-    status_.publish(msg::PARTICIPANT_READY, run_id_);
-    spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
-                 freerun_ ? "freerun" : "lockstep");
-    if (!dds::wait_until([&] { return drain_events(); }, [] { return stop_requested(); },
-                         options_.ready_timeout)) {
-      return fail(stop_requested() ? "stopped before the run started"
-                                   : "no run start from the supervisor");
-    }
-    if (joined_late_) {
-      // Reported under run id 0: the run's plant is another process, and this status (same
-      // participant name) must not read as that plant failing.
-      const std::string why =
-          "run " + std::to_string(run_id_) +
-          " is under way with another plant process: a plant cannot join a "
-          "run mid-way (the arm's state went with the old one); start a new run";
-      spdlog::error("plant: {}", why);
-      status_.publish(msg::PARTICIPANT_FAILED, 0, 0, why);
-      return 1;
-    }
-    status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
-    const int rc = freerun_ ? loop_freerun() : loop_lockstep();
-    if (rc != 0) return rc;
-    publish_state(cfg_.steps);  // state N carries the torque of the last step
-    publish_statistics(true);
-    io_.flush(std::chrono::seconds(2));
-    status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
-    spdlog::info("plant: done, {} steps", cfg_.steps);
-    return 0;
-  }
+  // The run, from the controllers' match to the last state and the whole-run statistics.
+  int run();
 
  private:
+  friend class LockstepDriver;  // sequences the steps below in lockstep
+
   std::chrono::microseconds period() const {
     return std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6)));
   }
@@ -226,109 +185,6 @@ class PlantRun : public dds::LoopListener::Target {
     }
   }
 
-  // Lockstep: the main thread starts step 0 and then keeps the clock; the listener (on_samples)
-  // and the loss timeout complete the steps (progress).
-  int loop_lockstep() {
-    k_ = 0;
-    const dds::ListeningScope scope(listener_, *this, io_.command_readers());
-    auto lock = listener_.lock();
-    if (begin_step()) progress();
-    while (!finished_) {
-      // Wakes at the end of the run, else when the clock of the step under way may have
-      // something to say (a step that started later only moves that moment later).
-      listener_.wait_for(lock, loop_.barrier().next_check(Clock::now()));
-      if (finished_) break;
-      if (stop_requested()) {
-        end_run(fail("stopped at step " + std::to_string(k_)));  // no callback steps on
-        break;
-      }
-      check_step_clock(Clock::now());
-    }
-    return result_;
-  }
-
-  // The listener's call (its lock held): one joint's new commands; maybe the step is complete.
-  void on_samples(fdds::DataReader* reader) override {
-    if (finished_) return;
-    const auto& readers = io_.command_readers();
-    const auto it = std::find(readers.begin(), readers.end(), reader);
-    if (it != readers.end()) take_commands_of(static_cast<int>(it - readers.begin()) + 1);
-    progress();
-  }
-
-  // Starts step k_: events due, the others' status, state k_ out, what the barrier waits for.
-  // False if the run must end (result_ says how).
-  bool begin_step() {
-    const Clock::time_point start = Clock::now();
-    apply_due_events();
-    // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
-    // every 64 steps, and at every step while a joint is lost (its controller's return).
-    if ((k_ % kPeerWatchSteps) == 0 || loop_.hold().lost_mask() != 0) {
-      if (const std::string why = watch_peers(); !why.empty()) {
-        end_run(fail(why));
-        return false;
-      }
-    }
-    send_states();
-    // Wait for every joint that is live, or lost with its controller back (rejoining).
-    loop_.barrier().begin_step(k_, loop_.hold().lost_mask(), start);
-    return true;
-  }
-
-  // Completes every step whose expected commands are in (several if every joint is lost).
-  void progress() {
-    while (!finished_ && loop_.barrier().complete()) {
-      loop_.barrier().finish_step();
-      advance();
-      loop_.stats().add_step(Clock::now());
-      if (loop_.stats().window_due()) publish_statistics(false);
-      if (++k_ == cfg_.steps) {
-        end_run(0);
-        return;
-      }
-      if (!begin_step()) return;
-    }
-  }
-
-  void end_run(int result) {
-    result_ = result;
-    finished_ = true;
-    listener_.notify();
-  }
-
-  // The main thread's look at the clock of step k_ (the lock held): what the barrier decided,
-  // carried out: the end of the run, the loss of a joint that does not answer in time, a
-  // rejoining controller's resend, the soft warning.
-  void check_step_clock(Clock::time_point now) {
-    const BarrierActions a = loop_.barrier().check_clock(now);
-    if (a.loss_timeout) {
-      if (a.end_run) {
-        end_run(fail("no command from joint " + joints_of(a.missing) + " for step " +
-                     std::to_string(k_) + " within " +
-                     std::to_string(loop_.barrier().params().loss_timeout.count()) +
-                     " ms (faults.on_loss: end)"));
-        return;
-      }
-      for (int i = 0; i < n_; ++i) {
-        if (!(a.missing & (1u << i))) continue;
-        if (a.late_rejoiners & (1u << i)) {
-          spdlog::warn("plant: joint {}: its restarted controller did not answer step {}", i + 1,
-                       k_);
-        } else {
-          loop_.hold().lose(i, k_);
-        }
-      }
-      progress();  // the step goes on without them
-      return;
-    }
-    if (a.resend != 0) send_joint_states(a.resend);
-    if (a.soft_timeout) {
-      loop_.stats().add_soft_timeout();
-      spdlog::warn("plant: step {}: waiting for commands longer than {} ms", k_,
-                   options_.soft_timeout.count());
-    }
-  }
-
   // Safe hold and the RK4 step (plant_loop.h), logged when a joint changes mode.
   void advance() { log_mode_changes(loop_.hold(), loop_.advance(k_), k_, own_.safe_hold); }
 
@@ -407,13 +263,175 @@ class PlantRun : public dds::LoopListener::Target {
   bool started_ = false;
   bool joined_late_ = false;
   std::uint64_t k_ = 0;
-  bool finished_ = false;  // lockstep: the run ended (result_: 0, or fail's); under the lock
-  int result_ = 0;
   std::int64_t published_ns_ = 0;
   msg::PlantState state_;
   msg::JointState joint_;
   msg::JointCommand command_;
 };
+
+// Lockstep over the command readers' DataReader listener (common/loop_listener.h): the receive
+// thread that takes the last command of step k advances the arm and publishes state k + 1, so no
+// thread is woken in between. The main thread keeps the clock, under the listener's lock: the
+// soft and loss timeouts, a rejoining controller's resends, the stop signal (the barrier decides,
+// lockstep_barrier.h); it never takes from a listened reader (Fast DDS calls the listener with
+// that reader's lock held).
+class LockstepDriver : public dds::LoopListener::Target {
+ public:
+  LockstepDriver(PlantRun& run, dds::LoopListener& listener) : run_(run), listener_(listener) {}
+
+  // Lockstep: the main thread starts step 0 and then keeps the clock; the listener (on_samples)
+  // and the loss timeout complete the steps (progress).
+  int run() {
+    run_.k_ = 0;
+    const dds::ListeningScope scope(listener_, *this, run_.io_.command_readers());
+    auto lock = listener_.lock();
+    if (begin_step()) progress();
+    while (!finished_) {
+      // Wakes at the end of the run, else when the clock of the step under way may have
+      // something to say (a step that started later only moves that moment later).
+      listener_.wait_for(lock, run_.loop_.barrier().next_check(Clock::now()));
+      if (finished_) break;
+      if (stop_requested()) {
+        end_run(run_.fail("stopped at step " + std::to_string(run_.k_)));  // no callback steps on
+        break;
+      }
+      check_step_clock(Clock::now());
+    }
+    return result_;
+  }
+
+  // The listener's call (its lock held): one joint's new commands; maybe the step is complete.
+  void on_samples(fdds::DataReader* reader) override {
+    if (finished_) return;
+    const auto& readers = run_.io_.command_readers();
+    const auto it = std::find(readers.begin(), readers.end(), reader);
+    if (it != readers.end()) run_.take_commands_of(static_cast<int>(it - readers.begin()) + 1);
+    progress();
+  }
+
+ private:
+  // Starts step k: events due, the others' status, state k out, what the barrier waits for.
+  // False if the run must end (result_ says how).
+  bool begin_step() {
+    const Clock::time_point start = Clock::now();
+    run_.apply_due_events();
+    // The others' status: each call asks Fast DDS for the state writer's matches (a lock), so
+    // every 64 steps, and at every step while a joint is lost (its controller's return).
+    if ((run_.k_ % kPeerWatchSteps) == 0 || run_.loop_.hold().lost_mask() != 0) {
+      if (const std::string why = run_.watch_peers(); !why.empty()) {
+        end_run(run_.fail(why));
+        return false;
+      }
+    }
+    run_.send_states();
+    // Wait for every joint that is live, or lost with its controller back (rejoining).
+    run_.loop_.barrier().begin_step(run_.k_, run_.loop_.hold().lost_mask(), start);
+    return true;
+  }
+
+  // Completes every step whose expected commands are in (several if every joint is lost).
+  void progress() {
+    while (!finished_ && run_.loop_.barrier().complete()) {
+      run_.loop_.barrier().finish_step();
+      run_.advance();
+      run_.loop_.stats().add_step(Clock::now());
+      if (run_.loop_.stats().window_due()) run_.publish_statistics(false);
+      if (++run_.k_ == run_.cfg_.steps) {
+        end_run(0);
+        return;
+      }
+      if (!begin_step()) return;
+    }
+  }
+
+  void end_run(int result) {
+    result_ = result;
+    finished_ = true;
+    listener_.notify();
+  }
+
+  // The main thread's look at the clock of step run_.k_ (the lock held): what the barrier decided,
+  // carried out: the end of the run, the loss of a joint that does not answer in time, a
+  // rejoining controller's resend, the soft warning.
+  void check_step_clock(Clock::time_point now) {
+    const BarrierActions a = run_.loop_.barrier().check_clock(now);
+    if (a.loss_timeout) {
+      if (a.end_run) {
+        end_run(run_.fail("no command from joint " + joints_of(a.missing) + " for step " +
+                          std::to_string(run_.k_) + " within " +
+                          std::to_string(run_.loop_.barrier().params().loss_timeout.count()) +
+                          " ms (faults.on_loss: end)"));
+        return;
+      }
+      for (int i = 0; i < run_.n_; ++i) {
+        if (!(a.missing & (1u << i))) continue;
+        if (a.late_rejoiners & (1u << i)) {
+          spdlog::warn("plant: joint {}: its restarted controller did not answer step {}", i + 1,
+                       run_.k_);
+        } else {
+          run_.loop_.hold().lose(i, run_.k_);
+        }
+      }
+      progress();  // the step goes on without them
+      return;
+    }
+    if (a.resend != 0) run_.send_joint_states(a.resend);
+    if (a.soft_timeout) {
+      run_.loop_.stats().add_soft_timeout();
+      spdlog::warn("plant: step {}: waiting for commands longer than {} ms", run_.k_,
+                   run_.options_.soft_timeout.count());
+    }
+  }
+
+ private:
+  PlantRun& run_;
+  dds::LoopListener& listener_;
+  bool finished_ = false;  // the run ended (result_: 0, or fail's); under the listener's lock
+  int result_ = 0;
+};
+
+int PlantRun::run() {
+  // Ready: every controller's command writer and state reader, and the supervisor, matched.
+  const bool matched = dds::wait_until(
+      [&] {
+        return io_.command_writers_matched() == n_ && io_.joint_readers_matched() == n_ &&
+               io_.state_readers_matched() >= cfg_.plant_state_readers;
+      },
+      [] { return stop_requested(); }, options_.ready_timeout);
+  if (!matched) {
+    return fail(stop_requested() ? "stopped before the run started"
+                                 : "not every controller matched within " +
+                                       std::to_string(options_.ready_timeout.count() / 1000) +
+                                       " s: " + io_.matches(cfg_.plant_state_readers));
+  }
+  status_.publish(msg::PARTICIPANT_READY, run_id_);
+  spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
+               freerun_ ? "freerun" : "lockstep");
+  if (!dds::wait_until([&] { return drain_events(); }, [] { return stop_requested(); },
+                       options_.ready_timeout)) {
+    return fail(stop_requested() ? "stopped before the run started"
+                                 : "no run start from the supervisor");
+  }
+  if (joined_late_) {
+    // Reported under run id 0: the run's plant is another process, and this status (same
+    // participant name) must not read as that plant failing.
+    const std::string why = "run " + std::to_string(run_id_) +
+                            " is under way with another plant process: a plant cannot join a "
+                            "run mid-way (the arm's state went with the old one); start a new run";
+    spdlog::error("plant: {}", why);
+    status_.publish(msg::PARTICIPANT_FAILED, 0, 0, why);
+    return 1;
+  }
+  status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
+  const int rc = freerun_ ? loop_freerun() : LockstepDriver(*this, listener_).run();
+  if (rc != 0) return rc;
+  publish_state(cfg_.steps);  // state N carries the torque of the last step
+  publish_statistics(true);
+  io_.flush(std::chrono::seconds(2));
+  status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
+  spdlog::info("plant: done, {} steps", cfg_.steps);
+  return 0;
+}
 
 }  // namespace
 

@@ -3,10 +3,12 @@
 # description (plant_core, pure), never on a service node or the supervisor
 # (tests/tools/check_layering.sh).
 
-# Pure: the scenario file and its field checks, the reference, the run's basics. No DDS, no threads.
+# Pure: the scenario file and its field checks, the parameter tables (each scalar scenario
+# parameter declared once; docs/scenario-parameters.md is generated from them), the reference, the
+# run's basics. No DDS, no threads.
 armloop_library(run_contract
-  SOURCES field_check.cc scenario_file.cc reference.cc run_basics.cc
-  HEADERS field_check.h scenario_file.h reference.h run_basics.h
+  SOURCES field_check.cc scenario_file.cc param_table.cc reference.cc run_basics.cc
+  HEADERS field_check.h scenario_file.h param_table.h run_params.h reference.h run_basics.h
   PUBLIC_DEPS armloop::common armloop::plant_core armloop::proto_types)
 
 # The scenario over DDS: the supervisor publishes it, the plant and the controllers wait for it.

@@ -1,14 +1,42 @@
 #include "run_contract/run_basics.h"
 
 #include <cmath>
+#include <limits>
 
 #include "common/errors.h"
 #include "plant_service/arm_dynamics.h"
+#include "run_contract/run_params.h"
 
 namespace armloop::contract {
 namespace {
 
 namespace pb = ::armloop::scenario;
+
+// The parameters this file reads (run_params.h).
+constexpr const ParamSpec& kName = params::kScenario["name"];
+constexpr const ParamSpec& kDescription = params::kScenario["description"];
+constexpr const ParamSpec& kDurationS = params::kScenario["duration_s"];
+constexpr const ParamSpec& kSeed = params::kScenario["seed"];
+constexpr const ParamSpec& kTorqueLimit = params::kScenario["torque_limit"];
+constexpr const ParamSpec& kGravity = params::kArm["gravity"];
+constexpr const ParamSpec& kDt = params::kArm["dt"];
+constexpr const ParamSpec& kPayloadLink = params::kArm["payload_link"];
+constexpr const ParamSpec& kLinkLength = params::kLink["length_m"];
+constexpr const ParamSpec& kLinkMass = params::kLink["mass_kg"];
+constexpr const ParamSpec& kLinkFriction = params::kLink["viscous_friction"];
+constexpr const ParamSpec& kOffset = params::kSinusoid["offset_rad"];
+constexpr const ParamSpec& kAmplitude = params::kSinusoid["amplitude_rad"];
+constexpr const ParamSpec& kPeriod = params::kSinusoid["period_s"];
+constexpr const ParamSpec& kPhase = params::kSinusoid["phase_rad"];
+constexpr const ParamSpec& kCheckpointPeriod = params::kFaults["checkpoint_period_s"];
+constexpr const ParamSpec& kFaultTime = params::kFault["t_s"];
+constexpr const ParamSpec& kFaultJoint = params::kFault["joint"];
+constexpr const ParamSpec& kRestartAfter = params::kKillController["restart_after_s"];
+constexpr const ParamSpec& kWindowDuration = params::kCommandWindow["duration_s"];
+constexpr const ParamSpec& kDelay = params::kCommandWindow["delay_s"];
+constexpr const ParamSpec& kCount = params::kCorruptCommands["count"];
+static_assert(kMaxCommandDelaySteps == 256, "say the new limit in delay_s's rule (run_params.h)");
+constexpr double kNoDuration = std::numeric_limits<double>::quiet_NaN();
 
 plant::ArmParams resolve_arm(const pb::Scenario& s, const FieldCheck& r) {
   plant::ArmParams params;
@@ -19,42 +47,22 @@ plant::ArmParams resolve_arm(const pb::Scenario& s, const FieldCheck& r) {
     params.viscous_friction.clear();
     bool friction = false;
     for (int i = 0; i < arm.links_size(); ++i) {
-      const pb::Link& l = arm.links(i);
-      const std::string p = "arm.links[" + std::to_string(i) + "]";
-      r.check(finite_positive(l.length_m()), arm, "links", p + ".length_m",
-              "must be > 0 m, got " + FieldCheck::num(l.length_m()), i);
-      r.check(finite_positive(l.mass_kg()), arm, "links", p + ".mass_kg",
-              "must be > 0 kg, got " + FieldCheck::num(l.mass_kg()), i);
-      r.check(std::isfinite(l.viscous_friction()) && l.viscous_friction() >= 0.0, arm, "links",
-              p + ".viscous_friction", "must be >= 0, got " + FieldCheck::num(l.viscous_friction()),
-              i);
-      params.link_lengths.push_back(l.length_m());
-      params.link_masses.push_back(l.mass_kg());
-      params.viscous_friction.push_back(l.viscous_friction());
-      friction = friction || l.viscous_friction() > 0.0;
+      ParamReader link(r, arm.links(i), "arm.links[" + std::to_string(i) + "]");
+      link.in_element(arm, "links", i);
+      params.link_lengths.push_back(link.read<double>(kLinkLength));
+      params.link_masses.push_back(link.read<double>(kLinkMass));
+      params.viscous_friction.push_back(link.read<double>(kLinkFriction));
+      friction = friction || params.viscous_friction.back() > 0.0;
     }
     if (!friction) params.viscous_friction.clear();
     r.check(arm.links_size() <= kMaxJoints, arm, "links", "arm.links",
             "at most " + std::to_string(kMaxJoints) + " links, got " +
                 std::to_string(arm.links_size()));
   }
-  if (arm.payload_link() != 0) {
-    r.check(arm.payload_link() <= static_cast<unsigned>(params.joint_count()), arm, "payload_link",
-            "arm.payload_link",
-            "must be 0 (the last link) or 1.." + std::to_string(params.joint_count()) + ", got " +
-                std::to_string(arm.payload_link()));
-    params.payload_link = static_cast<int>(arm.payload_link());
-  }
-  if (arm.has_gravity()) {
-    r.check(std::isfinite(arm.gravity()) && arm.gravity() >= 0.0, arm, "gravity", "arm.gravity",
-            "must be >= 0 m/s², got " + FieldCheck::num(arm.gravity()));
-    params.gravity = arm.gravity();
-  }
-  if (arm.has_dt()) {
-    r.check(finite_positive(arm.dt()) && arm.dt() <= 0.1, arm, "dt", "arm.dt",
-            "must be in (0, 0.1] s, got " + FieldCheck::num(arm.dt()));
-    params.dt = arm.dt();
-  }
+  const ParamReader rd(r, arm, "arm", {kNoDuration, params.joint_count()});
+  params.payload_link = static_cast<int>(rd.read<std::uint32_t>(kPayloadLink));
+  params.gravity = rd.read<double>(kGravity);
+  params.dt = rd.read<double>(kDt);
   params.validate();
   return params;
 }
@@ -72,14 +80,12 @@ Reference resolve_reference(const pb::Scenario& s, int n, const FieldCheck& r) {
               std::to_string(sins.joint_size()));
   std::vector<Sinusoid> joints;
   for (int i = 0; i < n; ++i) {
-    const pb::Sinusoid& j = sins.joint(i);
-    const std::string p = "reference.sinusoids.joint[" + std::to_string(i) + "]";
-    r.check(finite_positive(j.period_s()), sins, "joint", p + ".period_s",
-            "must be > 0 s, got " + FieldCheck::num(j.period_s()), i);
-    r.check(std::isfinite(j.offset_rad()) && std::isfinite(j.amplitude_rad()) &&
-                std::isfinite(j.phase_rad()),
-            sins, "joint", p, "offset, amplitude and phase must be finite", i);
-    joints.push_back({j.offset_rad(), j.amplitude_rad(), j.period_s(), j.phase_rad()});
+    ParamReader joint(r, sins.joint(i), "reference.sinusoids.joint[" + std::to_string(i) + "]");
+    joint.in_element(sins, "joint", i);
+    const double period = joint.read<double>(kPeriod);
+    const double offset = joint.read<double>(kOffset);
+    const double amplitude = joint.read<double>(kAmplitude);
+    joints.push_back({offset, amplitude, period, joint.read<double>(kPhase)});
   }
   return Reference(std::move(joints));
 }
@@ -106,55 +112,50 @@ int centralized_joints(const pb::Scenario& s, int n) {
 FaultSpec resolve_fault(const RunBasics& b, const pb::Scenario& s, int i, const FieldCheck& r) {
   const pb::Faults& f = s.faults();
   const pb::Fault& x = f.script(i);
-  const int n = b.joint_count();
+  const RunLimits limits{s.duration_s(), b.joint_count()};
   const std::string p = "faults.script[" + std::to_string(i) + "]";
+  // Each of the fault's parameters, in its message; an unset one is named at the fault's line.
+  const auto reader = [&](const google::protobuf::Message& m, const std::string& path) {
+    ParamReader rd(r, m, path, limits);
+    rd.in_element(f, "script", i);
+    return rd;
+  };
   FaultSpec fs;
-  r.check(std::isfinite(x.t_s()) && x.t_s() >= 0.0 && x.t_s() < s.duration_s(), f, "script",
-          p + ".t_s", "must be in [0, duration_s), got " + FieldCheck::num(x.t_s()), i);
-  fs.t_s = x.t_s();
-  fs.step = b.steps_of(x.t_s());
-  r.check(x.joint() >= 1 && x.joint() <= static_cast<unsigned>(n), f, "script", p + ".joint",
-          "must be 1.." + std::to_string(n) + ", got " + std::to_string(x.joint()), i);
-  fs.joint = static_cast<int>(x.joint());
+  const ParamReader fault = reader(x, p);
+  fs.t_s = fault.read<double>(kFaultTime);
+  fs.step = b.steps_of(fs.t_s);
+  fs.joint = static_cast<int>(fault.read<std::uint32_t>(kFaultJoint));
   switch (x.action_case()) {
     case pb::Fault::kKillController:
       fs.kind = FaultSpec::Kind::kKillController;
-      if (x.kill_controller().has_restart_after_s()) {
-        const double ra = x.kill_controller().restart_after_s();
-        r.check(std::isfinite(ra) && ra >= 0.0 && ra <= 600.0, f, "script",
-                p + ".kill_controller.restart_after_s",
-                "must be in [0, 600] s, got " + FieldCheck::num(ra), i);
-        fs.restart_after_s = ra;
-      }
+      fs.restart_after_s =
+          reader(x.kill_controller(), p + ".kill_controller").read_optional<double>(kRestartAfter);
       break;
     case pb::Fault::kDropCommands:
     case pb::Fault::kDelayCommands: {
       const bool drop = x.action_case() == pb::Fault::kDropCommands;
-      const pb::CommandWindow& w = drop ? x.drop_commands() : x.delay_commands();
-      const std::string wp = p + (drop ? ".drop_commands" : ".delay_commands");
+      const ParamReader window = reader(drop ? x.drop_commands() : x.delay_commands(),
+                                        p + (drop ? ".drop_commands" : ".delay_commands"));
       fs.kind = drop ? FaultSpec::Kind::kDropCommands : FaultSpec::Kind::kDelayCommands;
-      r.check(finite_positive(w.duration_s()) && w.duration_s() <= s.duration_s(), f, "script",
-              wp + ".duration_s",
-              "must be in (0, duration_s], got " + FieldCheck::num(w.duration_s()), i);
-      fs.window_steps = std::max<std::uint64_t>(1, b.steps_of(w.duration_s()));
+      fs.window_steps =
+          std::max<std::uint64_t>(1, b.steps_of(window.read<double>(kWindowDuration)));
+      // delay_s's rule is in steps (kCommandWindow's rule): checked here.
+      const double delay = window.get<double>(kDelay).value_or(0.0);
       if (drop) {
-        r.check(w.delay_s() == 0.0, f, "script", wp + ".delay_s", "only for delay_commands", i);
+        if (delay != 0.0) window.fail(kDelay, "only for delay_commands");
       } else {
-        r.check(finite_positive(w.delay_s()) && b.steps_of(w.delay_s()) >= 1 &&
-                    b.steps_of(w.delay_s()) <= kMaxCommandDelaySteps,
-                f, "script", wp + ".delay_s",
-                "must be 1.." + std::to_string(kMaxCommandDelaySteps) + " steps, got " +
-                    FieldCheck::num(w.delay_s()) + " s",
-                i);
-        fs.delay_steps = b.steps_of(w.delay_s());
+        if (!(finite_positive(delay) && b.steps_of(delay) >= 1 &&
+              b.steps_of(delay) <= kMaxCommandDelaySteps)) {
+          window.fail(kDelay, "must be 1.." + std::to_string(kMaxCommandDelaySteps) +
+                                  " steps, got " + FieldCheck::num(delay) + " s");
+        }
+        fs.delay_steps = b.steps_of(delay);
       }
       break;
     }
     case pb::Fault::kCorruptCommands:
       fs.kind = FaultSpec::Kind::kCorruptCommands;
-      fs.count = x.corrupt_commands().count() == 0 ? 1000 : x.corrupt_commands().count();
-      r.check(fs.count <= 1000000, f, "script", p + ".corrupt_commands.count",
-              "at most 10^6, got " + std::to_string(fs.count), i);
+      fs.count = reader(x.corrupt_commands(), p + ".corrupt_commands").read<std::uint32_t>(kCount);
       break;
     case pb::Fault::ACTION_NOT_SET:
       r.fail(f, "script", i, p,
@@ -169,24 +170,18 @@ RunBasics resolve_basics(const ScenarioSource& source) {
   const pb::Scenario& s = source.proto();
   const FieldCheck& r = source.check();
   RunBasics b;
-  b.name = s.name();
-  b.description = s.description();
-  r.check(!s.name().empty(), s, "name", "name", "required (the run's name)");
+  const ParamReader top(r, s, "");
+  b.name = top.read<std::string>(kName);
+  b.description = top.read<std::string>(kDescription);
   b.arm = resolve_arm(s, r);
   const int n = b.joint_count();
 
-  r.check(finite_positive(s.duration_s()) && s.duration_s() <= 3600.0, s, "duration_s",
-          "duration_s", "must be in (0, 3600] s, got " + FieldCheck::num(s.duration_s()));
-  b.steps = b.steps_of(s.duration_s());
-  r.check(b.steps >= 1, s, "duration_s", "duration_s", "shorter than one step");
+  b.steps = b.steps_of(top.read<double>(kDurationS));
+  if (b.steps < 1) top.fail(kDurationS, "shorter than one step");
 
   b.reference = resolve_reference(s, n, r);
-  b.seed = s.seed();
-  if (s.has_torque_limit()) {
-    r.check(finite_positive(s.torque_limit()), s, "torque_limit", "torque_limit",
-            "must be > 0 N·m, got " + FieldCheck::num(s.torque_limit()));
-    b.torque_limit = s.torque_limit();
-  }
+  b.seed = top.read<std::uint64_t>(kSeed);
+  b.torque_limit = top.read_optional<double>(kTorqueLimit);
 
   JointVector q_d0;
   b.reference.position(0.0, q_d0);
@@ -199,13 +194,12 @@ RunBasics resolve_basics(const ScenarioSource& source) {
   b.plant_state_readers = 1 + centralized_joints(s, n);
 
   const pb::Faults& f = s.faults();
-  if (f.has_checkpoint_period_s()) {
-    r.check(finite_positive(f.checkpoint_period_s()) && b.steps_of(f.checkpoint_period_s()) >= 1, f,
-            "checkpoint_period_s", "faults.checkpoint_period_s",
-            "must be at least one step, got " + FieldCheck::num(f.checkpoint_period_s()));
-    b.checkpoint_period_steps = b.steps_of(f.checkpoint_period_s());
-  } else {
-    b.checkpoint_period_steps = std::max<std::uint64_t>(1, b.steps_of(0.5));
+  const ParamReader faults(r, f, "faults");
+  const double checkpoint_period_s = faults.read<double>(kCheckpointPeriod);
+  b.checkpoint_period_steps = b.steps_of(checkpoint_period_s);
+  if (b.checkpoint_period_steps < 1) {
+    faults.fail(kCheckpointPeriod,
+                "must be at least one step, got " + FieldCheck::num(checkpoint_period_s));
   }
   for (int i = 0; i < f.script_size(); ++i) b.fault_script.push_back(resolve_fault(b, s, i, r));
   std::stable_sort(b.fault_script.begin(), b.fault_script.end(),

@@ -6,8 +6,6 @@
 //   difference armloop sweep SPEC                                     a grid of in-process runs on
 //   all cores
 // Exit codes: 0 done, 1 the run failed, 2 bad flags or a bad scenario file (nothing was run).
-#include <google/protobuf/struct.pb.h>
-#include <google/protobuf/util/json_util.h>
 #include <spdlog/spdlog.h>
 
 #include <unistd.h>
@@ -15,10 +13,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 #include "common/cli.h"
 #include "common/errors.h"
@@ -33,6 +29,7 @@
 #include "supervisor/run_config.h"
 #include "supervisor/run_finish.h"
 #include "supervisor/run_report.h"
+#include "supervisor/run_summary.h"
 #include "supervisor/run_writer.h"
 #include "supervisor/step_progress.h"
 #include "supervisor/sweep.h"
@@ -98,87 +95,15 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   return cli::kExitOk;
 }
 
-google::protobuf::Struct read_summary(const std::string& dir) {
-  const std::string path = dir + "/summary.json";
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open (is " + dir + " a run directory?)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  google::protobuf::Struct s;
-  if (!google::protobuf::util::JsonStringToMessage(buffer.str(), &s).ok()) {
-    throw InputError(path + ": not valid JSON");
-  }
-  return s;
-}
-
 int compare_command(const std::vector<std::string>& runs, const std::string& plot) {
-  std::vector<google::protobuf::Struct> summaries;
+  std::vector<summary::RunSummary> summaries;
   try {
-    for (const auto& r : runs) summaries.push_back(read_summary(r));
+    for (const auto& r : runs) summaries.push_back(supervisor::read_run_summary(r));
   } catch (const InputError& e) {
     std::cerr << "armloop compare: " << e.what() << "\n";
     return cli::kExitUsage;
   }
-  const auto str = [](const google::protobuf::Struct& s, const char* key) {
-    const auto it = s.fields().find(key);
-    return it == s.fields().end() ? std::string("?") : it->second.string_value();
-  };
-  const auto num = [](const google::protobuf::Struct& s, const char* key) -> std::string {
-    const auto it = s.fields().find(key);
-    if (it == s.fields().end() || it->second.has_null_value()) return "-";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.3e", it->second.number_value());
-    return buf;
-  };
-  const char* keys[] = {"rms_error",
-                        "max_abs_error_after_transient",
-                        "final_abs_error",
-                        "max_abs_torque",
-                        "torque_total_variation",
-                        "adaptation_active_fraction",
-                        "gain_max_rel_change",
-                        "model_rms_error",
-                        "persistence_rms_error",
-                        "jacobian_sign_agreement"};
-  std::printf("%-32s", "metric");
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    std::printf(" %22s", (str(summaries[r], "scenario") + ":" + str(summaries[r], "controller"))
-                             .substr(0, 22)
-                             .c_str());
-  }
-  std::printf("\n");
-  const auto& first_joints = summaries[0].fields().at("joints").list_value();
-  for (int j = 0; j < first_joints.values_size(); ++j) {
-    for (const char* key : keys) {
-      std::printf("%-32s", ("joint " + std::to_string(j + 1) + " " + key).c_str());
-      for (const auto& s : summaries) {
-        const auto& joints = s.fields().at("joints").list_value();
-        std::printf(" %22s", j < joints.values_size()
-                                 ? num(joints.values(j).struct_value(), key).c_str()
-                                 : "-");
-      }
-      std::printf("\n");
-    }
-  }
-  for (std::size_t e = 0;; ++e) {
-    bool any = false;
-    std::string line = "event " + std::to_string(e + 1) + " settle_time_s";
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%-32s", line.c_str());
-    std::string row = buf;
-    for (const auto& s : summaries) {
-      const auto& events = s.fields().at("events").list_value();
-      std::string cell = "-";
-      if (static_cast<int>(e) < events.values_size()) {
-        any = true;
-        cell = num(events.values(static_cast<int>(e)).struct_value(), "settle_time_s");
-      }
-      std::snprintf(buf, sizeof buf, " %22s", cell.c_str());
-      row += buf;
-    }
-    if (!any) break;
-    std::printf("%s\n", row.c_str());
-  }
+  std::fputs(supervisor::comparison_table(summaries).c_str(), stdout);
   if (!plot.empty()) {
     const std::string script = supervisor::script_path("compare_runs.py");
     std::string cmd = supervisor::python() + " '" + script + "' '" + plot + "'";

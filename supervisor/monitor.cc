@@ -220,20 +220,32 @@ struct JointView {
   bool adapt = false, have_state = false, have_command = false, have_diag = false;
 };
 
-}  // namespace
+// What top reads: the durable scenario and the status, the plant's state, the commands of every
+// joint's partition, the loop statistics.
+struct TopReaders {
+  fdds::DataReader* scenario = nullptr;
+  fdds::DataReader* status = nullptr;
+  fdds::DataReader* state = nullptr;
+  fdds::DataReader* command = nullptr;
+  fdds::DataReader* stats = nullptr;
+};
 
-int top_command(const MonitorOptions& o) {
-  dds::Participant p(o.domain, o.profile, "armloop-top");
-  auto* scenario_r =
+TopReaders open_top_readers(dds::Participant& p) {
+  TopReaders r;
+  r.scenario =
       p.reader(p.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic), dds::durable_reader_qos());
-  auto* status_r = p.reader(p.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
-                            dds::status_reader_qos());
-  auto* state_r = p.reader(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), watch_qos());
-  auto* command_r = p.reader(p.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), watch_qos(),
-                             dds::kEveryJointPartition);
-  auto* stats_r =
+  r.status = p.reader(p.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),
+                      dds::status_reader_qos());
+  r.state = p.reader(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), watch_qos());
+  r.command = p.reader(p.topic<msg::JointCommandPubSubType>(dds::kCommandTopic), watch_qos(),
+                       dds::kEveryJointPartition);
+  r.stats =
       p.reader(p.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic), watch_qos());
+  return r;
+}
 
+// What top shows: the newest of every sample, the topics' counts.
+struct TopView {
   std::optional<msg::RunScenario> scenario;
   std::optional<RunConfig> cfg;
   std::map<std::string, msg::ParticipantStatus> peers;
@@ -241,125 +253,176 @@ int top_command(const MonitorOptions& o) {
   std::map<int, JointView> joints;
   std::optional<msg::LoopStatistics> stats;
   std::uint32_t hold_mask = 0;
+  controller::ArmSignals arm;  // scratch: the reference at a state's step
+  JointVector q_d_next;
+};
+
+void take_scenarios(fdds::DataReader* r, TopView& v) {
+  msg::RunScenario sc;
+  while (dds::take_valid(r, sc)) {
+    v.scenario = sc;
+    try {
+      v.cfg = parse_scenario(
+          sc.scenario_text(), sc.source_path(),
+          sc.seed_override() ? std::optional<std::uint64_t>(sc.seed()) : std::nullopt);
+    } catch (const std::exception&) {
+      v.cfg.reset();  // shown without the error column
+    }
+  }
+}
+
+// The plant's states: the safe-hold mask, and each joint's error against the reference of the
+// published scenario.
+void take_states(fdds::DataReader* r, TopView& v) {
+  msg::PlantState ps;
+  while (dds::take_valid(r, ps)) {
+    v.topics[dds::kPlantStateTopic].add(0, ps.step());
+    v.hold_mask = ps.safe_hold_mask();
+    if (v.cfg && ps.run_id() == v.scenario->run_id() && ps.joint_count() == v.cfg->joint_count()) {
+      controller::sample_reference(*v.cfg, ps.step(), v.arm, v.q_d_next);
+      for (int j = 0; j < v.cfg->joint_count(); ++j) {
+        v.joints[j + 1].error = ps.q_true()[static_cast<std::size_t>(j)] - v.arm.q_d[j];
+        v.joints[j + 1].have_state = true;
+      }
+    }
+  }
+}
+
+void take_commands(fdds::DataReader* r, TopView& v) {
+  msg::JointCommand c;
+  while (dds::take_valid(r, c)) {
+    v.topics[dds::kCommandTopic].add(c.joint(), c.step());
+    JointView& j = v.joints[c.joint()];
+    j.torque = c.torque();
+    j.have_command = true;
+    const msg::StepDiagnostics& d = c.diagnostics();
+    j.k1 = d.k1();
+    j.k2 = d.k2();
+    j.k3 = d.k3();
+    j.adapt = d.adaptation_active();
+    j.have_diag = true;
+  }
+}
+
+void take_samples(const TopReaders& r, TopView& v) {
+  take_scenarios(r.scenario, v);
+  msg::ParticipantStatus st;
+  while (dds::take_valid(r.status, st)) v.peers[st.participant().to_string()] = st;
+  take_states(r.state, v);
+  take_commands(r.command, v);
+  msg::LoopStatistics ls;
+  while (dds::take_valid(r.stats, ls)) {
+    v.topics[dds::kLoopStatisticsTopic].add(0, 0);
+    if (ls.participant() == "plant") v.stats = ls;
+  }
+}
+
+void render_header(const TopView& v, int domain, std::ostringstream& out) {
+  out << "armloop top — domain " << domain;
+  if (v.scenario) {
+    out << " — run " << hex(v.scenario->run_id()) << " (" << (v.cfg ? v.cfg->name : "?") << ", "
+        << v.scenario->mode() << ", " << (v.cfg ? std::to_string(v.cfg->joint_count()) : "?")
+        << " joints)";
+  } else {
+    out << " — no scenario published";
+  }
+  out << "\n\n";
+}
+
+void render_participants(const TopView& v, std::ostringstream& out) {
+  char line[640];
+  std::snprintf(line, sizeof line, "%-14s %-12s %8s %-9s %8s %9s  %s\n", "participant", "host",
+                "pid", "state", "step", "startup", "message");
+  out << line;
+  for (const auto& [name, s] : v.peers) {
+    std::snprintf(line, sizeof line, "%-14s %-12s %8u %-9s %8u %7.2f s  %s\n", name.c_str(),
+                  s.host().c_str(), s.pid(), dds::state_name(s.state()).c_str(), s.step(),
+                  s.startup_s(), s.message().c_str());
+    out << line;
+  }
+  out << "\n";
+}
+
+// Per topic its rate over the frame, samples and gaps so far; then the plant's loop statistics.
+void render_topics(const TopView& v, double elapsed, std::ostringstream& out) {
+  char line[640];
+  std::snprintf(line, sizeof line, "%-26s %12s %10s %8s\n", "topic", "rate [1/s]", "samples",
+                "gaps");
+  out << line;
+  for (const char* t : {dds::kPlantStateTopic, dds::kCommandTopic, dds::kLoopStatisticsTopic}) {
+    static const TopicWatch kNone;
+    const auto it = v.topics.find(t);
+    const TopicWatch& w = it == v.topics.end() ? kNone : it->second;
+    std::snprintf(line, sizeof line, "%-26s %12.1f %10llu %8llu\n", t,
+                  static_cast<double>(w.window) / elapsed, static_cast<unsigned long long>(w.total),
+                  static_cast<unsigned long long>(w.gaps));
+    out << line;
+  }
+  if (v.stats) {
+    const msg::LoopStatistics& s = *v.stats;
+    std::snprintf(line, sizeof line,
+                  "\nloop (plant, last second): latency p50 %.0f us  p99 %.0f us  max %.0f us; "
+                  "period %.1f +- %.1f us (max %.0f); missed deadlines %u; soft timeouts %u\n",
+                  s.latency_p50_us(), s.latency_p99_us(), s.latency_max_us(), s.period_mean_us(),
+                  s.period_stddev_us(), s.period_max_us(), s.missed_deadlines(), s.soft_timeouts());
+    out << line;
+  }
+  out << "\n";
+}
+
+void render_joints(const TopView& v, std::ostringstream& out) {
+  char line[640];
+  std::snprintf(line, sizeof line, "%5s %12s %12s %12s %12s %12s %6s %5s\n", "joint",
+                "error [mrad]", "torque [N·m]", "K1", "K2", "K3", "adapt", "hold");
+  out << line;
+  for (const auto& [j, jv] : v.joints) {
+    std::snprintf(line, sizeof line, "%5d %12s %12s %12s %12s %12s %6s %5s\n", j,
+                  jv.have_state ? std::to_string(1e3 * jv.error).substr(0, 10).c_str() : "-",
+                  jv.have_command ? std::to_string(jv.torque).substr(0, 10).c_str() : "-",
+                  jv.have_diag ? std::to_string(jv.k1).substr(0, 10).c_str() : "-",
+                  jv.have_diag ? std::to_string(jv.k2).substr(0, 10).c_str() : "-",
+                  jv.have_diag ? std::to_string(jv.k3).substr(0, 10).c_str() : "-",
+                  jv.have_diag ? (jv.adapt ? "on" : "off") : "-",
+                  (v.hold_mask >> (j - 1)) & 1u ? "yes" : "no");
+    out << line;
+  }
+}
+
+// One frame: on a terminal it first clears the screen.
+std::string render_top(const TopView& v, int domain, double elapsed, bool tty) {
+  std::ostringstream out;
+  if (tty) out << "\x1b[H\x1b[2J";
+  render_header(v, domain, out);
+  render_participants(v, out);
+  render_topics(v, elapsed, out);
+  render_joints(v, out);
+  return out.str();
+}
+
+}  // namespace
+
+int top_command(const MonitorOptions& o) {
+  dds::Participant p(o.domain, o.profile, "armloop-top");
+  const TopReaders readers = open_top_readers(p);
+  TopView view;
   const bool tty = isatty(fileno(stdout)) != 0 && !o.once;
   const double frame_s = o.once ? (o.duration_s > 0 ? o.duration_s : 1.5) : 1.0;
-  controller::ArmSignals arm;
-  JointVector q_d_next;
 
   if (o.once) {
     // A snapshot measures rates: start once the plant's state stream is matched (bounded).
-    dds::wait_until([&] { return dds::subscription_matches(state_r) > 0; },
+    dds::wait_until([&] { return dds::subscription_matches(readers.state) > 0; },
                     [] { return stop_requested(); }, std::chrono::seconds(3));
   }
   while (!stop_requested()) {
     const auto frame_start = Clock::now();
-    for (auto& [name, t] : topics) t.window = 0;
+    for (auto& [name, t] : view.topics) t.window = 0;
     while (Clock::now() - frame_start < std::chrono::duration<double>(frame_s) &&
            !stop_requested()) {
-      state_r->wait_for_unread_message({0, 20000000});
-      msg::RunScenario sc;
-      while (dds::take_valid(scenario_r, sc)) {
-        scenario = sc;
-        try {
-          cfg = parse_scenario(
-              sc.scenario_text(), sc.source_path(),
-              sc.seed_override() ? std::optional<std::uint64_t>(sc.seed()) : std::nullopt);
-        } catch (const std::exception&) {
-          cfg.reset();  // shown without the error column
-        }
-      }
-      msg::ParticipantStatus st;
-      while (dds::take_valid(status_r, st)) peers[st.participant().to_string()] = st;
-      msg::PlantState ps;
-      while (dds::take_valid(state_r, ps)) {
-        topics[dds::kPlantStateTopic].add(0, ps.step());
-        hold_mask = ps.safe_hold_mask();
-        if (cfg && ps.run_id() == scenario->run_id() && ps.joint_count() == cfg->joint_count()) {
-          controller::sample_reference(*cfg, ps.step(), arm, q_d_next);
-          for (int j = 0; j < cfg->joint_count(); ++j) {
-            joints[j + 1].error = ps.q_true()[static_cast<std::size_t>(j)] - arm.q_d[j];
-            joints[j + 1].have_state = true;
-          }
-        }
-      }
-      msg::JointCommand c;
-      while (dds::take_valid(command_r, c)) {
-        topics[dds::kCommandTopic].add(c.joint(), c.step());
-        JointView& v = joints[c.joint()];
-        v.torque = c.torque();
-        v.have_command = true;
-        const msg::StepDiagnostics& d = c.diagnostics();
-        v.k1 = d.k1();
-        v.k2 = d.k2();
-        v.k3 = d.k3();
-        v.adapt = d.adaptation_active();
-        v.have_diag = true;
-      }
-      msg::LoopStatistics ls;
-      while (dds::take_valid(stats_r, ls)) {
-        topics[dds::kLoopStatisticsTopic].add(0, 0);
-        if (ls.participant() == "plant") stats = ls;
-      }
+      readers.state->wait_for_unread_message({0, 20000000});
+      take_samples(readers, view);
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - frame_start).count();
-    std::ostringstream out;
-    if (tty) out << "\x1b[H\x1b[2J";
-    out << "armloop top — domain " << o.domain;
-    if (scenario) {
-      out << " — run " << hex(scenario->run_id()) << " (" << (cfg ? cfg->name : "?") << ", "
-          << scenario->mode() << ", " << (cfg ? std::to_string(cfg->joint_count()) : "?")
-          << " joints)";
-    } else {
-      out << " — no scenario published";
-    }
-    out << "\n\n";
-    char line[640];
-    std::snprintf(line, sizeof line, "%-14s %-12s %8s %-9s %8s %9s  %s\n", "participant", "host",
-                  "pid", "state", "step", "startup", "message");
-    out << line;
-    for (const auto& [name, s] : peers) {
-      std::snprintf(line, sizeof line, "%-14s %-12s %8u %-9s %8u %7.2f s  %s\n", name.c_str(),
-                    s.host().c_str(), s.pid(), dds::state_name(s.state()).c_str(), s.step(),
-                    s.startup_s(), s.message().c_str());
-      out << line;
-    }
-    out << "\n";
-    std::snprintf(line, sizeof line, "%-26s %12s %10s %8s\n", "topic", "rate [1/s]", "samples",
-                  "gaps");
-    out << line;
-    for (const char* t : {dds::kPlantStateTopic, dds::kCommandTopic, dds::kLoopStatisticsTopic}) {
-      const TopicWatch& w = topics[t];
-      std::snprintf(line, sizeof line, "%-26s %12.1f %10llu %8llu\n", t,
-                    static_cast<double>(w.window) / elapsed,
-                    static_cast<unsigned long long>(w.total),
-                    static_cast<unsigned long long>(w.gaps));
-      out << line;
-    }
-    if (stats) {
-      std::snprintf(line, sizeof line,
-                    "\nloop (plant, last second): latency p50 %.0f us  p99 %.0f us  max %.0f us; "
-                    "period %.1f +- %.1f us (max %.0f); missed deadlines %u; soft timeouts %u\n",
-                    stats->latency_p50_us(), stats->latency_p99_us(), stats->latency_max_us(),
-                    stats->period_mean_us(), stats->period_stddev_us(), stats->period_max_us(),
-                    stats->missed_deadlines(), stats->soft_timeouts());
-      out << line;
-    }
-    out << "\n";
-    std::snprintf(line, sizeof line, "%5s %12s %12s %12s %12s %12s %6s %5s\n", "joint",
-                  "error [mrad]", "torque [N·m]", "K1", "K2", "K3", "adapt", "hold");
-    out << line;
-    for (const auto& [j, v] : joints) {
-      std::snprintf(line, sizeof line, "%5d %12s %12s %12s %12s %12s %6s %5s\n", j,
-                    v.have_state ? std::to_string(1e3 * v.error).substr(0, 10).c_str() : "-",
-                    v.have_command ? std::to_string(v.torque).substr(0, 10).c_str() : "-",
-                    v.have_diag ? std::to_string(v.k1).substr(0, 10).c_str() : "-",
-                    v.have_diag ? std::to_string(v.k2).substr(0, 10).c_str() : "-",
-                    v.have_diag ? std::to_string(v.k3).substr(0, 10).c_str() : "-",
-                    v.have_diag ? (v.adapt ? "on" : "off") : "-",
-                    (hold_mask >> (j - 1)) & 1u ? "yes" : "no");
-      out << line;
-    }
-    std::fputs(out.str().c_str(), stdout);
+    std::fputs(render_top(view, o.domain, elapsed, tty).c_str(), stdout);
     std::fflush(stdout);
     if (o.once) break;
   }

@@ -1,11 +1,10 @@
 #include "supervisor/run_config.h"
 
-#include <cmath>
+#include "supervisor/metrics_params.h"
 
 namespace armloop::supervisor {
 
 namespace pb = ::armloop::scenario;
-using contract::FieldCheck;
 
 std::string RunConfig::controller_label() const {
   std::string label;
@@ -24,19 +23,9 @@ RunConfig resolve_run_config(const contract::ScenarioSource& source) {
 
   // The supervisor's own: what the metrics measure.
   const pb::Scenario& s = source.proto();
-  const FieldCheck& r = source.check();
-  if (s.has_transient_s()) {
-    r.check(std::isfinite(s.transient_s()) && s.transient_s() >= 0.0 &&
-                s.transient_s() < s.duration_s(),
-            s, "transient_s", "transient_s",
-            "must be in [0, duration_s), got " + FieldCheck::num(s.transient_s()));
-    cfg.transient_s = s.transient_s();
-  }
-  if (s.has_settle_band_rad()) {
-    r.check(contract::finite_positive(s.settle_band_rad()), s, "settle_band_rad", "settle_band_rad",
-            "must be > 0 rad, got " + FieldCheck::num(s.settle_band_rad()));
-    cfg.settle_band_rad = s.settle_band_rad();
-  }
+  const contract::ParamReader rd(source.check(), s, "", {s.duration_s(), cfg.joint_count()});
+  cfg.transient_s = rd.read<double>(params::kScenario["transient_s"]);
+  cfg.settle_band_rad = rd.read<double>(params::kScenario["settle_band_rad"]);
   return cfg;
 }
 

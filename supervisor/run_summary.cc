@@ -103,8 +103,9 @@ std::string parse_error(const std::string& path, const std::string& message) {
   std::string m = message.substr(0, message.find('\n'));
   if (!m.empty() && m[0] == '(') {
     const std::size_t close = m.find("): ");
-    if (close != std::string::npos)
+    if (close != std::string::npos) {
       m = "field " + m.substr(1, close - 1) + ": " + m.substr(close + 3);
+    }
   }
   return path + ": " + m;
 }

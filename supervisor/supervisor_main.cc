@@ -19,7 +19,6 @@ int main(int argc, char** argv) {
   cli::add_common_flags(app, ARMLOOP_VERSION, log_level);
   supervisor::SupervisorOptions o;
   bool no_figures = false;
-  int ready_s = 30, stall_s = 10;
   app.add_option("SCENARIO", o.scenario_path, "Scenario file (protobuf text format)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -30,16 +29,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "Replace the scenario's seed");
   cli::add_dds_flags(app, o.domain, o.profile);
   app.add_flag("--no-figures", no_figures, "Do not draw the figures");
-  app.add_option("--ready-timeout-s", ready_s, "How long to wait for every process to be ready")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--stall-timeout-s", stall_s, "Fail when no sample arrives for this long")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  cli::add_timeout_s(app, "--ready-timeout-s", o.ready_timeout,
+                     "How long to wait for every process to be ready");
+  cli::add_timeout_s(app, "--stall-timeout-s", o.stall_timeout,
+                     "Fail when no sample arrives for this long");
   if (const int rc = cli::parse(app, argc, argv); rc >= 0) return rc;
   cli::apply_log_level(log_level);
   o.figures = !no_figures;
-  o.ready_timeout = std::chrono::seconds(ready_s);
-  o.stall_timeout = std::chrono::seconds(stall_s);
   return cli::run_service("armloop-supervisor", [&] { return supervisor::run_supervisor_node(o); });
 }

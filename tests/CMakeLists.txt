@@ -50,6 +50,19 @@ armloop_test(scenario_file_test SOURCES run_contract/scenario_file_test.cc
              DEPS armloop::run_contract LABELS unit)
 armloop_test(run_basics_test SOURCES run_contract/run_basics_test.cc
              DEPS armloop::run_contract LABELS unit)
+# Scenario parameters declared once (run_contract/param_table.h): every table against
+# idl/scenario.proto, the reads, the one message format. docs/scenario-parameters.md is what
+# armloop-scenario-params generates from the tables (--write FILE regenerates it); the lint test
+# fails while the committed page differs.
+armloop_test(param_table_test SOURCES run_contract/param_table_test.cc
+             DEPS armloop::supervisor_core LABELS unit)
+add_executable(armloop-scenario-params run_contract/scenario_params_main.cc)
+target_link_libraries(armloop-scenario-params PRIVATE armloop::supervisor_core)
+armloop_warnings(armloop-scenario-params)
+add_dependencies(unit_tests armloop-scenario-params)
+add_test(NAME scenario_parameters_doc
+         COMMAND armloop-scenario-params --check ${PROJECT_SOURCE_DIR}/docs/scenario-parameters.md)
+set_tests_properties(scenario_parameters_doc PROPERTIES LABELS "lint" TIMEOUT 60)
 armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
              DEPS armloop::plant_loop LABELS unit)
 
@@ -62,7 +75,7 @@ armloop_test(metrics_test SOURCES supervisor/metrics_test.cc DEPS armloop::super
 armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
              DEPS armloop::supervisor_core LABELS unit)
 armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
-             DEPS armloop::supervisor_core LABELS unit)
+             common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
@@ -96,11 +109,11 @@ armloop_test(controller_config_test SOURCES controller_service/controller_config
              DEPS armloop::controller_config LABELS unit)
 # The controller node's protocol, pure; allocation_counter.cc counts operator new in the binary.
 armloop_test(step_responder_test SOURCES controller_service/step_responder_test.cc
-             controller_service/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
+             common/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
 armloop_test(checkpoint_keeper_test SOURCES controller_service/checkpoint_keeper_test.cc
-             controller_service/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
+             common/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
 armloop_test(command_faults_test SOURCES controller_service/command_faults_test.cc
-             controller_service/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
+             common/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
 armloop_test(plant_watch_test SOURCES controller_service/plant_watch_test.cc
              DEPS armloop::controller_config LABELS unit)
 

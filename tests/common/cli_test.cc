@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -36,6 +37,23 @@ TEST(CliTest, BadFlagsExitTwo) {
   EXPECT_EQ(parse_args({"--joint", "1", "--nope"}), kExitUsage);
   EXPECT_EQ(parse_args({"--joint", "1", "--log-level", "loud"}), kExitUsage);
 }
+TEST(CliTest, TimeoutFlagsSetTheDurationInTheirUnitAndShowTheDefault) {
+  std::chrono::milliseconds ready{30000}, soft{100};
+  CLI::App app{"test", "armloop-test"};
+  add_timeout_s(app, "--ready-timeout-s", ready, "ready");
+  add_timeout_ms(app, "--soft-timeout-ms", soft, "soft");
+  EXPECT_NE(app.help().find("--ready-timeout-s INT:POSITIVE=30\n"), std::string::npos)
+      << app.help();
+  EXPECT_NE(app.help().find("--soft-timeout-ms INT:POSITIVE=100\n"), std::string::npos);
+  // CLI11 takes a vector of arguments last first.
+  app.parse(std::vector<std::string>{"3", "--ready-timeout-s", "7", "--soft-timeout-ms"});
+  EXPECT_EQ(ready, std::chrono::milliseconds(3000));
+  EXPECT_EQ(soft, std::chrono::milliseconds(7));
+  CLI::App zero{"test", "armloop-test"};
+  add_timeout_s(zero, "--ready-timeout-s", ready, "ready");
+  EXPECT_THROW(zero.parse(std::vector<std::string>{"0", "--ready-timeout-s"}), CLI::ParseError);
+}
+
 TEST(CliTest, UnknownLogLevelIsAConfigError) {
   EXPECT_THROW(apply_log_level("loud"), ConfigError);
   EXPECT_NO_THROW(apply_log_level("warn"));

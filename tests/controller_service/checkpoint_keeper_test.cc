@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "allocation_counter.h"
 #include "controller_service/neuro_pid.h"
 #include "controller_service/pid_gains.h"
 #include "controller_service/weights_io.h"
+#include "tests/common/allocation_counter.h"
 
 namespace armloop::controller {
 namespace {

@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "allocation_counter.h"
+#include "tests/common/allocation_counter.h"
 
 namespace armloop::controller {
 namespace {

@@ -12,12 +12,12 @@
 #include <memory>
 #include <string>
 
-#include "allocation_counter.h"
 #include "controller_service/controller_config.h"
 #include "controller_service/controller_setup.h"
 #include "controller_service/joint_inputs.h"
 #include "run_contract/run_basics.h"
 #include "run_contract/scenario_file.h"
+#include "tests/common/allocation_counter.h"
 
 namespace armloop::controller {
 namespace {

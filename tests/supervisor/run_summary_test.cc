@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <regex>
 #include <stdexcept>
 
@@ -369,6 +370,22 @@ TEST(RunSummary, UnknownKeysAreIgnoredAndNullInADoubleFieldReadsAsNaN) {
                     "runs/x/summary.json");
   EXPECT_TRUE(std::isnan(s.joints(1).rms_error()));
   EXPECT_EQ(s.scenario(), "known");
+}
+
+// Where today's typed file differs from the Struct's: a non-finite number in a plain double field
+// prints as protobuf's "NaN" / "Infinity" (the Struct wrote null); it reads back as such.
+TEST(RunSummary, ANonFiniteDoubleIsProtobufsStringAndReadsBack) {
+  KnownRun run;
+  run.metrics.joints[1].rms_error = std::numeric_limits<double>::quiet_NaN();
+  run.metrics.joints[1].max_abs_torque = std::numeric_limits<double>::infinity();
+  run.metrics.joints[1].model_rms_error = std::numeric_limits<double>::infinity();  // a Value
+  const std::string json = run.json();
+  EXPECT_NE(json.find("\"rms_error\": \"NaN\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"max_abs_torque\": \"Infinity\""), std::string::npos) << json;
+  const summary::RunSummary s = parse_summary(json, "runs/x/summary.json");
+  EXPECT_TRUE(std::isnan(s.joints(1).rms_error()));
+  EXPECT_EQ(s.joints(1).max_abs_torque(), std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(s.joints(1).model_rms_error().has_null_value());
 }
 
 TEST(RunSummary, ReadingAMissingRunDirectoryNamesTheFile) {

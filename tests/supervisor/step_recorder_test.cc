@@ -14,39 +14,7 @@
 
 #include "common/errors.h"
 #include "supervisor/fault_report.h"
-
-namespace {
-
-std::atomic<std::uint64_t> g_allocations{0};
-
-}  // namespace
-
-// The allocation counter: every operator new of this binary goes through here. GCC sees these
-// replacements inlined into one another and takes free() after operator new for a mismatch;
-// they are the matching pair by construction.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-// The no-throw forms too (std::stable_sort's buffer): else a sanitizer's would pair with free().
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
-  return operator new(size, t);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
+#include "tests/common/allocation_counter.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -497,7 +465,7 @@ TEST(StepRecorder, TakingSamplesDoesNotAllocate) {
   st.participant("plant-run");
   st.run_id(kRun);
   StepRecorder r(spec(kSteps, 3));
-  const std::uint64_t before = g_allocations.load();
+  const std::uint64_t before = armloop::testing::allocations();
   for (std::uint64_t k = 0; k <= kSteps; ++k) {
     r.take_state(states[k]);
     for (int j = 0; j < 3 && k < kSteps; ++j) {
@@ -507,7 +475,7 @@ TEST(StepRecorder, TakingSamplesDoesNotAllocate) {
     r.advance();
   }
   const bool complete = r.step_complete(kSteps - 1) && r.has_final_state();
-  const std::uint64_t allocations = g_allocations.load() - before;
+  const std::uint64_t allocations = armloop::testing::allocations() - before;
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(complete);
   EXPECT_EQ(r.recorded(), kSteps);

@@ -1,4 +1,4 @@
-#include "allocation_counter.h"
+#include "tests/common/allocation_counter.h"
 
 #include <atomic>
 #include <cstdlib>
