@@ -20,7 +20,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 class PlantEndpoints {
  public:
-  // `period`: free-run's step (its readers' and writers' deadline is 3 periods); 0 in lockstep.
+  // `period`: free-run's step (the command readers' deadline is 3 periods); 0 in lockstep.
   PlantEndpoints(dds::Participant& p, int joints, std::chrono::microseconds period);
 
   // Matched right now: joints whose partition has a command writer (its controller) and a

@@ -21,7 +21,7 @@ LockstepBarrierParams lockstep_clock(int joints, std::chrono::milliseconds soft_
 
 PlantLoop::PlantLoop(const contract::RunBasics& run, const PlantConfig& own, std::uint64_t run_id,
                      bool freerun, const LockstepBarrierParams& clock)
-    : run_(run),
+    : dt_(run.dt()),
       run_id_(run_id),
       freerun_(freerun),
       n_(run.joint_count()),
@@ -59,7 +59,7 @@ void PlantLoop::fill_state(std::uint64_t k, msg::PlantState& out) const {
   const PlantState& s = plant_.state();
   out.run_id(run_id_);
   out.step(static_cast<std::uint32_t>(k));
-  out.time(static_cast<double>(k) * run_.dt());
+  out.time(static_cast<double>(k) * dt_);
   out.joint_count(static_cast<std::uint16_t>(n_));
   for (int i = 0; i < n_; ++i) {
     const auto u = static_cast<std::size_t>(i);

@@ -90,7 +90,7 @@ class PlantLoop {
     double kg;
   };
 
-  const contract::RunBasics& run_;
+  double dt_;  // [s]
   std::uint64_t run_id_;
   bool freerun_;
   int n_;

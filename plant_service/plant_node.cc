@@ -364,13 +364,11 @@ class LockstepDriver : public dds::LoopListener::Target {
         return;
       }
       for (int i = 0; i < run_.n_; ++i) {
-        if (!(a.missing & (1u << i))) continue;
         if (a.late_rejoiners & (1u << i)) {
           spdlog::warn("plant: joint {}: its restarted controller did not answer step {}", i + 1,
                        run_.k_);
-        } else {
-          run_.loop_.hold().lose(i, run_.k_);
         }
+        if (a.lose & (1u << i)) run_.loop_.hold().lose(i, run_.k_);
       }
       progress();  // the step goes on without them
       return;
@@ -457,8 +455,15 @@ int run_plant_node(const PlantNodeOptions& options) {
   }
   spdlog::info("plant: scenario '{}' (run {:016x})", received->basics.name,
                received->sample.run_id());
-  PlantRun run(participant, listener, status, *received, own, options);
-  const int rc = run.run();
+  int rc = 1;
+  try {
+    PlantRun run(participant, listener, status, *received, own, options);
+    rc = run.run();
+  } catch (const std::exception& e) {  // DDS refusing an entity, a parameter out of range
+    spdlog::error("plant: {}", e.what());
+    status.publish(msg::PARTICIPANT_FAILED, received->sample.run_id(), 0, e.what());
+    rc = dynamic_cast<const ConfigError*>(&e) != nullptr ? 2 : 1;
+  }
   status.flush();
   return rc;
 }

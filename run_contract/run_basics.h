@@ -38,6 +38,12 @@ struct FaultSpec {
   const char* name() const;               // "kill_controller", "drop_commands", ...
 };
 
+// The torque the plant applies for a commanded u: clamped to the scenario's limit, if any. The
+// controllers, the in-process runner and the recorder all limit with this.
+inline double limited_torque(const std::optional<double>& limit, double u) {
+  return limit ? std::clamp(u, -*limit, *limit) : u;
+}
+
 struct RunBasics {
   std::string name;
   std::string description;
@@ -61,10 +67,8 @@ struct RunBasics {
   std::uint64_t steps_of(double seconds) const {
     return static_cast<std::uint64_t>(std::llround(seconds / dt()));
   }
-  // The torque the plant applies for a commanded u: clamped to the scenario's limit, if any.
-  double applied_torque(double u) const {
-    return torque_limit ? std::clamp(u, -*torque_limit, *torque_limit) : u;
-  }
+  // The torque the plant applies for a commanded u (limited_torque).
+  double applied_torque(double u) const { return limited_torque(torque_limit, u); }
 };
 
 // Resolves and validates name, arm, duration, reference, seed, torque limit, fault script and

@@ -1,6 +1,7 @@
 // A scenario file (protobuf text format, idl/scenario.proto) parsed, with the place of every field
-// kept: what each process of a run resolves its own part from (the plant its arm, events and
-// faults; a controller its joint's controller; the supervisor the whole), so that every error
+// kept: what each process of a run resolves its own part from (every one the run's basics; the
+// plant its initial state, events and faults; a controller its joint's controller; the
+// supervisor the whole), so that every error
 // names the file and line of the field at fault: ConfigError "path:line: field: reason".
 #pragma once
 
@@ -32,6 +33,7 @@ class ScenarioSource {
   const FieldCheck& check() const;
 
  private:
+  ScenarioSource() = default;  // only parse() makes one: never without its message
   struct Parsed;  // the message, its location tree and the checker that points into both
   std::shared_ptr<const Parsed> parsed_;
 };

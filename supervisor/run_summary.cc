@@ -13,6 +13,8 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -371,6 +373,36 @@ summary::RunSummary run_summary(const RunConfig& cfg, const std::string& mode, c
 
 // --- the file -----------------------------------------------------------------------------------
 
+namespace {
+
+void add_double_fields(const pb::Descriptor* d, std::set<std::string>& out) {
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* f = d->field(i);
+    if (f->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE) out.insert(f->name());
+    if (f->message_type() != nullptr && f->message_type() != Value::descriptor()) {
+      add_double_fields(f->message_type(), out);
+    }
+  }
+}
+
+// JSON has no NaN: the printer writes a non-finite double as the string "NaN", "Infinity" or
+// "-Infinity", which a script reading the number cannot use. The schema's doubles are written
+// null instead, as summary.json always had them (a diverged run's RMS, an incomplete run's
+// torque variation); parse_summary reads null back as NaN. Only the keys of double fields are
+// touched (no string field of the schema shares a name with one).
+std::string non_finite_as_null(const std::string& json) {
+  static const std::regex pattern = [] {
+    std::set<std::string> names;
+    add_double_fields(summary::RunSummary::descriptor(), names);
+    std::string keys;
+    for (const std::string& n : names) keys += (keys.empty() ? "" : "|") + n;
+    return std::regex("(\"(?:" + keys + ")\": )\"(?:NaN|Infinity|-Infinity)\"");
+  }();
+  return std::regex_replace(json, pattern, "$1null");
+}
+
+}  // namespace
+
 std::string summary_json(const summary::RunSummary& s) {
   std::vector<const FieldDescriptor*> hidden;
   if (s.timing().processes().empty()) hidden.push_back(processes_field());
@@ -383,7 +415,7 @@ std::string summary_json(const summary::RunSummary& s) {
   const pb::util::Status status = pb::util::BinaryToJsonString(
       &types, type_url(s.GetDescriptor()), s.SerializeAsString(), &json, options);
   if (!status.ok()) throw InputError("summary.json: cannot encode: " + status.ToString());
-  return json;
+  return non_finite_as_null(json);
 }
 
 summary::RunSummary parse_summary(const std::string& json, const std::string& path) {

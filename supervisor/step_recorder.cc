@@ -6,6 +6,7 @@
 
 #include "common/errors.h"
 #include "plant_service/rejection_counts.h"
+#include "run_contract/run_basics.h"
 #include "supervisor/record_row.h"
 
 namespace armloop::supervisor {
@@ -133,11 +134,6 @@ std::string StepRecorder::first_missing() const {
   return steps_[spec_.steps].has_state ? "none" : "the final state";
 }
 
-double StepRecorder::applied_torque(double u) const {
-  const std::optional<double>& limit = spec_.torque_limit;
-  return limit ? std::clamp(u, -*limit, *limit) : u;
-}
-
 RunRecord StepRecorder::take_record(const contract::Reference& reference,
                                     std::vector<std::string> labels, std::vector<EventRow> events) {
   if (released_) throw std::logic_error("step recorder: the record was already taken");
@@ -166,14 +162,14 @@ RunRecord StepRecorder::take_record(const contract::Reference& reference,
     if (!step_complete(k)) ++rec.samples_lost;
     if (!s.has_state) continue;  // nothing to show for this step
     const double t = static_cast<double>(k) * spec_.dt;
-    reference.position(t, q_d);  // as sample_reference() (supervisor/loop_parts.h) at k
+    reference.position(t, q_d);  // as sample_reference() (controller_service/joint_inputs.h) at k
     rec.steps.push_back({k, t, s.payload_mass});
     for (int i = 0; i < n_; ++i) {
       JointRow& row = rows_[slot(k, i)];
       row.q_d = q_d[i];
       // No state k + 1 to report the applied torque: the command, limited as the plant would.
       if (!steps_[k + 1].has_state && (s.command_mask & (1u << i))) {
-        row.u = applied_torque(command_torques_[slot(k, i)]);
+        row.u = contract::limited_torque(spec_.torque_limit, command_torques_[slot(k, i)]);
       }
       if (kept != slot(k, i)) rows_[kept] = row;
       ++kept;

@@ -93,7 +93,6 @@ class StepRecorder {
   }
   std::uint32_t held_at(std::uint64_t k) const;
   void add_fault_events(RunRecord& rec) const;
-  double applied_torque(double u) const;
 
   RecorderSpec spec_;
   int n_;

@@ -80,9 +80,10 @@ void SupervisorEndpoints::poll_status(PeerTable& peers) {
   while (status_watch_->next(s, gone)) {
     if (!gone.empty()) {
       peers.gone(gone.name, gone.instance);
-    } else if (!peers.take(s)) {
+    } else if (!peers.take(s)) {  // a second plant: the run's is known by then
+      const msg::ParticipantStatus* plant = peers.last(0);
       spdlog::warn("supervisor: a second plant process (pid {}) showed up; the run keeps pid {}",
-                   s.pid(), peers.last(0)->pid());
+                   s.pid(), plant != nullptr ? plant->pid() : 0u);
     }
   }
 }

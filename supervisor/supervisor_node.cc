@@ -2,10 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include <unistd.h>
 #include <chrono>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <random>
 #include <string>
@@ -31,9 +29,7 @@ namespace armloop::supervisor {
 
 namespace {
 
-namespace fdds = eprosima::fastdds::dds;
 using Clock = std::chrono::steady_clock;
-using eprosima::fastrtps::types::ReturnCode_t;
 
 // The recorder drains its readers this often during a run.
 constexpr std::chrono::milliseconds kRecordBatch{10};

@@ -16,6 +16,7 @@
 #include "controller_service/pid_gains.h"
 #include "controller_service/weights_io.h"
 #include "tests/common/allocation_counter.h"
+#include "tests/controller_service/joint_input_fixture.h"
 
 namespace armloop::controller {
 namespace {
@@ -50,16 +51,7 @@ class Counter final : public JointController {
   std::string name_;
 };
 
-JointInput input(std::uint64_t k) {
-  JointInput in;
-  in.step = k;
-  const double t = 0.002 * static_cast<double>(k);
-  in.q = 0.3 * std::sin(2.0 * t) + 0.01 * std::cos(37.0 * t);
-  in.qdot = 0.6 * std::cos(2.0 * t);
-  in.q_d = 0.3 * std::sin(2.0 * t + 0.05);
-  in.q_d_next = 0.3 * std::sin(2.0 * (t + 0.002) + 0.05);
-  return in;
-}
+using fixtures::moving_input;
 
 NeuroPidParams paper(std::uint64_t seed) {
   NeuroPidParams p = NeuroPidParams::paper();
@@ -87,7 +79,7 @@ TEST(CheckpointKeeperTest, TheSnapshotIsTheWholeStateInASampleSizedOnce) {
   EXPECT_EQ(s.state(), (std::vector<double>{1.0, 2.0, 3.0}));
   EXPECT_TRUE(s.checkpoint_text().empty());  // only at the end
   const double* storage = s.state().data();
-  c.step(input(7));
+  c.step(moving_input(7));
   const std::uint64_t before = testing::allocations();
   const msg::JointCheckpoint& again = keeper.snapshot(c, 500);
   EXPECT_EQ(testing::allocations(), before);
@@ -102,7 +94,7 @@ TEST(CheckpointKeeperTest, ANeuroPidsSnapshotAllocatesNothing) {
   CheckpointKeeper keeper(pid, kJoint, kRun, 50);
   const std::uint64_t before = testing::allocations();
   for (std::uint64_t k = 0; k < 200; ++k) {
-    pid.step(input(k));
+    pid.step(moving_input(k));
     if (keeper.due(k + 1)) keeper.snapshot(pid, k + 1);
   }
   EXPECT_EQ(testing::allocations(), before);
@@ -132,7 +124,7 @@ TEST(CheckpointKeeperTest, TheNameIsCutToTheSamples32Characters) {
 
 TEST(CheckpointKeeperTest, TheFinalSnapshotCarriesANeuroPidsWeightsInText) {
   NeuroPid pid(paper(1));
-  for (std::uint64_t k = 0; k < 100; ++k) pid.step(input(k));
+  for (std::uint64_t k = 0; k < 100; ++k) pid.step(moving_input(k));
   CheckpointKeeper keeper(pid, kJoint, kRun, 250);
   const std::uint64_t before = testing::allocations();
   const msg::JointCheckpoint& s = keeper.final_snapshot(pid, 100, "nominal");
@@ -189,14 +181,14 @@ TEST(CheckpointKeeperTest, RestoreTakesOnlyACheckpointThatFits) {
 TEST(CheckpointKeeperTest, ARestoredNeuroPidContinuesAsTheOneThatTookTheCheckpoint) {
   NeuroPid original(paper(1)), restarted(paper(2));  // the restart drew other initial weights
   CheckpointKeeper keeper(original, kJoint, kRun, 250);
-  for (std::uint64_t k = 0; k < 250; ++k) original.step(input(k));
+  for (std::uint64_t k = 0; k < 250; ++k) original.step(moving_input(k));
   const msg::JointCheckpoint taken = keeper.snapshot(original, 250);
   CheckpointKeeper resumer(restarted, kJoint, kRun, 250);
   ASSERT_TRUE(resumer.offer(taken));
   ASSERT_TRUE(resumer.restore(restarted));
   EXPECT_EQ(resumer.offered().step(), 250u);  // the next step to answer
   for (std::uint64_t k = 250; k < 600; ++k) {
-    const JointOutput a = original.step(input(k)), b = restarted.step(input(k));
+    const JointOutput a = original.step(moving_input(k)), b = restarted.step(moving_input(k));
     ASSERT_EQ(a.u, b.u) << k;
     ASSERT_EQ(a.k1, b.k1) << k;
   }

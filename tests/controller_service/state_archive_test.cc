@@ -11,20 +11,12 @@
 #include "controller_service/fixed_pid.h"
 #include "controller_service/neuro_pid.h"
 #include "controller_service/pid_gains.h"
+#include "tests/controller_service/joint_input_fixture.h"
 
 namespace armloop::controller {
 namespace {
 
-JointInput input(std::uint64_t k) {
-  JointInput in;
-  in.step = k;
-  const double t = 0.002 * static_cast<double>(k);
-  in.q = 0.3 * std::sin(2.0 * t) + 0.01 * std::cos(37.0 * t);
-  in.qdot = 0.6 * std::cos(2.0 * t);
-  in.q_d = 0.3 * std::sin(2.0 * t + 0.05);
-  in.q_d_next = 0.3 * std::sin(2.0 * (t + 0.002) + 0.05);
-  return in;
-}
+using fixtures::moving_input;
 
 NeuroPidParams params(const char* variant, std::uint64_t seed) {
   NeuroPidParams p =
@@ -48,12 +40,12 @@ void expect_same(const JointOutput& a, const JointOutput& b, std::uint64_t k) {
 
 template <class Controller>
 void resume_matches_uninterrupted(Controller& original, Controller& resumed) {
-  for (std::uint64_t k = 0; k < 300; ++k) original.step(input(k));
+  for (std::uint64_t k = 0; k < 300; ++k) original.step(moving_input(k));
   std::vector<double> snapshot(original.state_size());
   original.save_state(snapshot.data());
   ASSERT_TRUE(resumed.restore_state(snapshot.data(), snapshot.size()));
   for (std::uint64_t k = 300; k < 900; ++k) {
-    expect_same(original.step(input(k)), resumed.step(input(k)), k);
+    expect_same(original.step(moving_input(k)), resumed.step(moving_input(k)), k);
   }
   EXPECT_EQ(original.guard_events(), resumed.guard_events());
 }
@@ -79,8 +71,8 @@ TEST(StateArchiveTest, FixedPidResumesWithItsIntegral) {
 TEST(StateArchiveTest, WithoutTheStateAResumedControllerDiffers) {
   // The check above is not vacuous: skipping the restore changes the torques.
   NeuroPid a(params("paper", 1)), b(params("paper", 1));
-  for (std::uint64_t k = 0; k < 300; ++k) a.step(input(k));
-  EXPECT_NE(a.step(input(300)).u, b.step(input(300)).u);
+  for (std::uint64_t k = 0; k < 300; ++k) a.step(moving_input(k));
+  EXPECT_NE(a.step(moving_input(300)).u, b.step(moving_input(300)).u);
 }
 
 TEST(StateArchiveTest, RefusesSnapshotsThatDoNotFit) {
@@ -89,9 +81,9 @@ TEST(StateArchiveTest, RefusesSnapshotsThatDoNotFit) {
   a.save_state(snapshot.data());
   EXPECT_FALSE(a.restore_state(snapshot.data(), snapshot.size() - 1));
   snapshot[3] = std::numeric_limits<double>::quiet_NaN();
-  const double u_before = NeuroPid(params("paper", 1)).step(input(0)).u;
+  const double u_before = NeuroPid(params("paper", 1)).step(moving_input(0)).u;
   EXPECT_FALSE(a.restore_state(snapshot.data(), snapshot.size()));
-  EXPECT_EQ(a.step(input(0)).u, u_before);  // unchanged by the refused restore
+  EXPECT_EQ(a.step(moving_input(0)).u, u_before);  // unchanged by the refused restore
 }
 
 }  // namespace

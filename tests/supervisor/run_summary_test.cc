@@ -372,20 +372,24 @@ TEST(RunSummary, UnknownKeysAreIgnoredAndNullInADoubleFieldReadsAsNaN) {
   EXPECT_EQ(s.scenario(), "known");
 }
 
-// Where today's typed file differs from the Struct's: a non-finite number in a plain double field
-// prints as protobuf's "NaN" / "Infinity" (the Struct wrote null); it reads back as such.
-TEST(RunSummary, ANonFiniteDoubleIsProtobufsStringAndReadsBack) {
+// JSON has no NaN: a non-finite number is written null, as summary.json always had it (a
+// diverged run's RMS), whether the field is a plain double or a nullable Value; it reads back NaN.
+TEST(RunSummary, ANonFiniteDoubleIsWrittenNullAndReadsBackAsNaN) {
   KnownRun run;
   run.metrics.joints[1].rms_error = std::numeric_limits<double>::quiet_NaN();
   run.metrics.joints[1].max_abs_torque = std::numeric_limits<double>::infinity();
   run.metrics.joints[1].model_rms_error = std::numeric_limits<double>::infinity();  // a Value
+  run.cfg.name = "NaN";  // a string that looks like one stays a string
   const std::string json = run.json();
-  EXPECT_NE(json.find("\"rms_error\": \"NaN\""), std::string::npos) << json;
-  EXPECT_NE(json.find("\"max_abs_torque\": \"Infinity\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"rms_error\": null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"max_abs_torque\": null"), std::string::npos) << json;
+  EXPECT_EQ(json.find("Infinity"), std::string::npos) << json;
   const summary::RunSummary s = parse_summary(json, "runs/x/summary.json");
   EXPECT_TRUE(std::isnan(s.joints(1).rms_error()));
-  EXPECT_EQ(s.joints(1).max_abs_torque(), std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(s.joints(1).max_abs_torque()));
   EXPECT_TRUE(s.joints(1).model_rms_error().has_null_value());
+  EXPECT_DOUBLE_EQ(s.joints(0).rms_error(), run.metrics.joints[0].rms_error);
+  EXPECT_EQ(s.scenario(), "NaN");
 }
 
 TEST(RunSummary, ReadingAMissingRunDirectoryNamesTheFile) {

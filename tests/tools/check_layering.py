@@ -25,16 +25,20 @@ MAY_INCLUDE = {
 }
 # run_contract may use only the arm's description from plant_service (pure, no node).
 RUN_CONTRACT_PLANT_HEADERS = {"plant_service/arm_params.h", "plant_service/arm_dynamics.h"}
-# plant_service's files that belong to the run contract's layer (below run_contract, which
-# includes them): they may include nothing of run_contract.
-PLANT_CORE_HEADERS = {"arm_params.h", "arm_params.cc", "arm_dynamics.h", "arm_dynamics.cc"}
+# plant_service's pure core (target plant_core), below run_contract, which links it: its files may
+# include nothing of run_contract (that would be a cycle).
+PLANT_CORE_FILES = {f"{name}.{ext}" for name in ("arm_params", "arm_dynamics", "plant", "sensor",
+                                                  "command_gate", "safe_hold")
+                    for ext in ("h", "cc")}
+# What controller_service may use of plant_service: the arm's model (computed torque), no more.
+CONTROLLER_PLANT_HEADERS = RUN_CONTRACT_PLANT_HEADERS
 
 # Targets by owner: a target of one group must not reach (link, transitively) a target of the
 # groups listed for it.
-SERVICE_TARGETS = re.compile(r"^(plant_core|plant_config|plant_replay|plant_node|armloop-plant|"
-                             r"armloop-plant-sim|controller_core|controller_config|"
+SERVICE_TARGETS = re.compile(r"^(plant_core|plant_config|plant_loop|plant_replay|plant_node|"
+                             r"armloop-plant|armloop-plant-sim|controller_core|controller_config|"
                              r"controller_node|armloop-controller|run_contract|run_contract_dds|"
-                             r"common|cli|dds_runtime)$")
+                             r"common|cli|dds_runtime|dds_types|proto_types)$")
 SUPERVISOR_TARGETS = re.compile(r"^(supervisor_\w+|armloop|armloop-supervisor)$")
 PLANT_TARGETS = re.compile(r"^(plant_\w+|armloop-plant(-sim)?)$")
 CONTROLLER_TARGETS = re.compile(r"^(controller_\w+|armloop-controller)$")
@@ -69,9 +73,13 @@ def include_problems(root: Path):
                 problems.append(f"{rel}: includes {inc} (the run contract may use only the arm's "
                                 f"description from plant_service/: {sorted(RUN_CONTRACT_PLANT_HEADERS)})")
             elif folder == "plant_service" and target == "run_contract" \
-                    and Path(rel).name in PLANT_CORE_HEADERS:
-                problems.append(f"{rel}: includes {inc} (the arm's description is below the run "
+                    and Path(rel).name in PLANT_CORE_FILES:
+                problems.append(f"{rel}: includes {inc} (the plant's core is below the run "
                                 "contract)")
+            elif folder == "controller_service" and target == "plant_service" \
+                    and inc not in CONTROLLER_PLANT_HEADERS:
+                problems.append(f"{rel}: includes {inc} (a controller may use only the arm's model "
+                                f"from plant_service/: {sorted(CONTROLLER_PLANT_HEADERS)})")
     return checked, problems
 
 
@@ -120,9 +128,13 @@ def main():
     root = Path(sys.argv[1])
     checked, problems = include_problems(root)
     print(f"includes: {checked} files checked, {len(problems)} breaking the rules")
+    if checked == 0:
+        problems.append(f"{root}: no source file found (wrong SOURCE_DIR?)")
     if len(sys.argv) > 2:
         targets, link = link_problems(Path(sys.argv[2]))
         print(f"links: {targets} service targets checked, {len(link)} breaking the rules")
+        if targets < 10:
+            link.append(f"{sys.argv[2]}: only {targets} service targets found (renamed targets?)")
         problems += link
     for p in problems:
         print("  " + p)
