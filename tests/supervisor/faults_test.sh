@@ -167,15 +167,21 @@ PY
     grep -q "resumed from the checkpoint of step" "$tmp/run.out" || fail "controller 1 did not resume"
     check_run "$tmp/run"
     "$py" - "$tmp/run" << 'PY' || fail "lockstep loss"
-import csv, json, sys
+import csv, json, math, sys
 d = sys.argv[1]
 kill = [a for a in csv.DictReader(open(d + "/faults.csv")) if a["action"] == "kill_controller"][0]
 f = [f for f in json.load(open(d + "/summary.json"))["faults"] if f["joint"] == 1][0]
 seen = int(kill["plant_step"])
 # Lockstep: the plant waits for the step's command, so the loss is at the step after the last
-# answered one, whatever the wall time (the lockstep timeout, 0.1 s here).
-if not (seen <= f["lost_step"] <= seen + 2) or f["detect_periods"] != 1:
-    sys.exit("killed at %d, lost at %d (%d periods)" % (seen, f["lost_step"], f["detect_periods"]))
+# answered one, whatever the wall time (the lockstep timeout, 0.1 s here): detect_periods 1. When
+# the controller's last answer falls is the launcher's race, not the bench's: it reads the plant's
+# step (best effort, every 1 ms) and kills; the steps the controller answers meanwhile depend on
+# the lockstep's speed (3000-4000 steps/s here: 1 ms is 3-4 steps; two steps were too few, once
+# in four runs on a quiet machine). Bounded here by 10 ms of the run's own speed.
+slack = max(2, math.ceil(0.010 * json.load(open(d + "/summary.json"))["timing"]["steps_per_second"]))
+if not (seen <= f["lost_step"] <= seen + slack) or f["detect_periods"] != 1:
+    sys.exit("killed at %d, lost at %d (%d periods; at most %d steps later allowed)"
+             % (seen, f["lost_step"], f["detect_periods"], slack))
 rows = list(csv.DictReader(open(d + "/record.csv")))
 step = lambda r: round(float(r["t"]) / 0.002)
 held = [float(r["u1"]) for r in rows if f["lost_step"] <= step(r) < f["lost_step"] + 200]
