@@ -18,15 +18,15 @@ using contract::ParamReader;
 using contract::ParamSpec;
 
 // The parameters this file reads (controller_params.h).
-constexpr const ParamSpec& kOmega = params::kPidGains["omega_rad_s"];
-constexpr const ParamSpec& kInertia = params::kPidGains["nominal_inertia"];
-constexpr const ParamSpec* kGain[3] = {&params::kPidGains["k1"], &params::kPidGains["k2"],
-                                       &params::kPidGains["k3"]};
-constexpr const ParamSpec& kCtOmega = params::kComputedTorque["omega_rad_s"];
-constexpr const ParamSpec& kCtPayload = params::kComputedTorque["nominal_payload_kg"];
-constexpr const ParamSpec& kVariant = params::kNeuroPid["variant"];
-constexpr const ParamSpec& kLoadWeights = params::kNeuroPid["load_weights"];
-constexpr const ParamSpec& kSaveWeights = params::kNeuroPid["save_weights"];
+const ParamSpec& kOmega = params::kPidGains["omega_rad_s"];
+const ParamSpec& kInertia = params::kPidGains["nominal_inertia"];
+const ParamSpec* const kGain[3] = {&params::kPidGains["k1"], &params::kPidGains["k2"],
+                                   &params::kPidGains["k3"]};
+const ParamSpec& kCtOmega = params::kComputedTorque["omega_rad_s"];
+const ParamSpec& kCtPayload = params::kComputedTorque["nominal_payload_kg"];
+const ParamSpec& kVariant = params::kNeuroPid["variant"];
+const ParamSpec& kLoadWeights = params::kNeuroPid["load_weights"];
+const ParamSpec& kSaveWeights = params::kNeuroPid["save_weights"];
 
 // Which `controller` entry serves each joint: its own, else the joint-0 entry.
 struct Entries {

@@ -149,7 +149,7 @@ struct NeuroNumber {
   const ParamSpec& spec;
   double NeuroPidParams::*member;
 };
-inline constexpr NeuroNumber kNeuroConstants[] = {
+inline const NeuroNumber kNeuroConstants[] = {
     {kNeuroPid["lambda_m"], &NeuroPidParams::lambda_m},
     {kNeuroPid["lambda_u"], &NeuroPidParams::lambda_u},
     {kNeuroPid["lambda_h"], &NeuroPidParams::lambda_h},
@@ -163,7 +163,7 @@ inline constexpr NeuroNumber kNeuroConstants[] = {
     {kNeuroPid["stop_error_band"], &NeuroPidParams::stop_error_band},
     {kNeuroPid["init_weight_scale"], &NeuroPidParams::init_weight_scale},
 };
-inline constexpr NeuroNumber kNeuroScales[] = {
+inline const NeuroNumber kNeuroScales[] = {
     {kNeuroPidScale["error_scale"], &NeuroPidParams::error_scale},
     {kNeuroPidScale["output_scale"], &NeuroPidParams::output_scale},
     {kNeuroPidScale["qdot_scale"], &NeuroPidParams::qdot_scale},

@@ -15,19 +15,19 @@ using contract::ParamReader;
 using contract::ParamSpec;
 
 // The parameters this file reads (plant_params.h).
-constexpr const ParamSpec& kInitialPayload = params::kArm["initial_payload_kg"];
-constexpr const ParamSpec& kEventTime = params::kEvent["t_s"];
-constexpr const ParamSpec& kPayloadMass = params::kPayloadChange["mass_kg"];
-constexpr const ParamSpec& kQNoise = params::kMeasurement["q_noise_rad"];
-constexpr const ParamSpec& kQdotNoise = params::kMeasurement["qdot_noise_rad_s"];
-constexpr const ParamSpec& kQQuantum = params::kMeasurement["q_quantum_rad"];
-constexpr const ParamSpec& kFallback = params::kFaults["fallback"];
-constexpr const ParamSpec& kBrakeDamping = params::kFaults["brake_damping"];
-constexpr const ParamSpec& kHoldMax = params::kFaults["hold_max_s"];
-constexpr const ParamSpec& kDetectPeriods = params::kFaults["detect_periods"];
-constexpr const ParamSpec& kRampSteps = params::kFaults["ramp_steps"];
-constexpr const ParamSpec& kOnLoss = params::kFaults["on_loss"];
-constexpr const ParamSpec& kLockstepTimeout = params::kFaults["lockstep_timeout_s"];
+const ParamSpec& kInitialPayload = params::kArm["initial_payload_kg"];
+const ParamSpec& kEventTime = params::kEvent["t_s"];
+const ParamSpec& kPayloadMass = params::kPayloadChange["mass_kg"];
+const ParamSpec& kQNoise = params::kMeasurement["q_noise_rad"];
+const ParamSpec& kQdotNoise = params::kMeasurement["qdot_noise_rad_s"];
+const ParamSpec& kQQuantum = params::kMeasurement["q_quantum_rad"];
+const ParamSpec& kFallback = params::kFaults["fallback"];
+const ParamSpec& kBrakeDamping = params::kFaults["brake_damping"];
+const ParamSpec& kHoldMax = params::kFaults["hold_max_s"];
+const ParamSpec& kDetectPeriods = params::kFaults["detect_periods"];
+const ParamSpec& kRampSteps = params::kFaults["ramp_steps"];
+const ParamSpec& kOnLoss = params::kFaults["on_loss"];
+const ParamSpec& kLockstepTimeout = params::kFaults["lockstep_timeout_s"];
 
 void resolve_initial_state(const pb::Scenario& s, const contract::RunBasics& b, const FieldCheck& r,
                            PlantConfig& cfg) {

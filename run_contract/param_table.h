@@ -127,8 +127,10 @@ struct ParamTable {
     }
     return nullptr;
   }
-  // The spec of `field`. In a constant expression (constexpr const ParamSpec& k = t["dt"]) a name
-  // the table lacks does not compile.
+  // The spec of `field`; a name the table lacks throws std::logic_error. The resolvers bind their
+  // specs at namespace scope (const ParamSpec& k = t["dt"]), so a missing name stops the program
+  // at start-up and every test with it. (Not in a constant expression: GCC 12 does not evaluate
+  // this loop as one under -fsanitize=undefined, which checks the pointer for null.)
   constexpr const ParamSpec& operator[](std::string_view field) const {
     const ParamSpec* s = find(field);
     if (s == nullptr) throw std::logic_error("no such parameter in the table");
