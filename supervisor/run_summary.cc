@@ -13,10 +13,10 @@
 #include <limits>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "common/errors.h"
 
@@ -389,16 +389,26 @@ void add_double_fields(const pb::Descriptor* d, std::set<std::string>& out) {
 // "-Infinity", which a script reading the number cannot use. The schema's doubles are written
 // null instead, as summary.json always had them (a diverged run's RMS, an incomplete run's
 // torque variation); parse_summary reads null back as NaN. Only the keys of double fields are
-// touched (no string field of the schema shares a name with one).
-std::string non_finite_as_null(const std::string& json) {
-  static const std::regex pattern = [] {
+// touched (no string field of the schema shares a name with one). (Plain string search: GCC 12
+// warns inside std::regex under the sanitizers.)
+std::string non_finite_as_null(std::string json) {
+  static const std::vector<std::string> keys = [] {
     std::set<std::string> names;
     add_double_fields(summary::RunSummary::descriptor(), names);
-    std::string keys;
-    for (const std::string& n : names) keys += (keys.empty() ? "" : "|") + n;
-    return std::regex("(\"(?:" + keys + ")\": )\"(?:NaN|Infinity|-Infinity)\"");
+    std::vector<std::string> out;
+    for (const std::string& n : names) out.push_back("\"" + n + "\": ");
+    return out;
   }();
-  return std::regex_replace(json, pattern, "$1null");
+  for (const char* printed : {"\"NaN\"", "\"Infinity\"", "\"-Infinity\""}) {
+    for (const std::string& key : keys) {
+      const std::string from = key + printed, to = key + "null";
+      for (auto at = json.find(from); at != std::string::npos;
+           at = json.find(from, at + to.size())) {
+        json.replace(at, from.size(), to);
+      }
+    }
+  }
+  return json;
 }
 
 }  // namespace
