@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <limits>
-#include <regex>
 #include <stdexcept>
 
 #include "common/errors.h"
@@ -107,12 +106,21 @@ const Value& at(const Struct& s, const std::string& key) {
 bool has(const Struct& s, const std::string& key) { return s.fields().count(key) > 0; }
 
 // The keys of a JSON text in the order they appear.
+// (A scan, not std::regex: GCC 12 warns inside std::regex under the sanitizers.)
 std::vector<std::string> keys_in_order(const std::string& json) {
   std::vector<std::string> keys;
-  const std::regex key("\"([a-z0-9_]+)\":");
-  for (auto it = std::sregex_iterator(json.begin(), json.end(), key); it != std::sregex_iterator();
-       ++it) {
-    keys.push_back((*it)[1]);
+  const auto key_char = [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  };
+  for (std::size_t open = json.find('"'); open != std::string::npos;) {
+    std::size_t end = open + 1;
+    while (end < json.size() && key_char(json[end])) ++end;
+    const bool is_key =
+        end > open + 1 && end + 1 < json.size() && json[end] == '"' && json[end + 1] == ':';
+    if (is_key) keys.push_back(json.substr(open + 1, end - open - 1));
+    // The next quote after this token (a string value's closing quote is skipped with it).
+    const std::size_t close = json[end] == '"' ? end : json.find('"', end);
+    open = close == std::string::npos ? close : json.find('"', close + 1);
   }
   return keys;
 }
