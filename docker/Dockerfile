@@ -21,6 +21,7 @@ COPY CMakeLists.txt CMakePresets.json ./
 COPY cmake cmake
 COPY common common
 COPY idl idl
+COPY run_contract run_contract
 COPY plant_service plant_service
 COPY controller_service controller_service
 COPY supervisor supervisor
