@@ -1,7 +1,8 @@
 # Plant service: the pure plant core (no DDS, no threads, no I/O) and its tools.
 armloop_library(plant_core
   SOURCES arm_params.cc arm_dynamics.cc plant.cc sensor.cc command_gate.cc safe_hold.cc
-  HEADERS arm_params.h arm_dynamics.h plant.h sensor.h command_gate.h safe_hold.h
+          divergence.cc
+  HEADERS arm_params.h arm_dynamics.h plant.h sensor.h command_gate.h safe_hold.h divergence.h
   PUBLIC_DEPS armloop::common)
 
 # Torque-file reading for open-loop replay (I/O: kept out of the core).

@@ -28,6 +28,8 @@ const ParamSpec& kDetectPeriods = params::kFaults["detect_periods"];
 const ParamSpec& kRampSteps = params::kFaults["ramp_steps"];
 const ParamSpec& kOnLoss = params::kFaults["on_loss"];
 const ParamSpec& kLockstepTimeout = params::kFaults["lockstep_timeout_s"];
+const ParamSpec& kMaxAbsQ = params::kDivergence["max_abs_q_rad"];
+const ParamSpec& kMaxAbsQdot = params::kDivergence["max_abs_qdot_rad_s"];
 
 void resolve_initial_state(const pb::Scenario& s, const contract::RunBasics& b, const FieldCheck& r,
                            PlantConfig& cfg) {
@@ -150,6 +152,9 @@ PlantConfig resolve_plant_config(const contract::ScenarioSource& source,
   cfg.events = resolve_events(s, basics, r);
   cfg.measurement = resolve_measurement(s, r);
   resolve_safe_hold(s, basics, r, cfg);
+  const ParamReader bounds(r, s.divergence(), "divergence");
+  cfg.divergence.max_abs_q_rad = bounds.read<double>(kMaxAbsQ);
+  cfg.divergence.max_abs_qdot_rad_s = bounds.read<double>(kMaxAbsQdot);
   return cfg;
 }
 

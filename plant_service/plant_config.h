@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/joint_vector.h"
+#include "plant_service/divergence.h"
 #include "plant_service/safe_hold.h"
 #include "run_contract/run_basics.h"
 #include "run_contract/scenario_file.h"
@@ -37,13 +38,15 @@ struct PlantConfig {
   MeasurementSpec measurement;               // the encoders' noise and quantization
   SafeHoldParams safe_hold;                  // fallback, damping, detection, ramp (docs/faults.md)
   std::optional<double> lockstep_timeout_s;  // else the plant's --hard-timeout
+  DivergenceBounds divergence;               // beyond these the run stops: diverged
   // True when a controller may be lost without ending the run: the supervisor then takes a lost
   // controller as a fault to record, not a failed run.
   bool tolerates_loss() const { return !safe_hold.end_run_on_loss; }
 };
 
 // Resolves and validates arm.initial_payload_kg, initial, events, measurement and the plant's
-// faults (fallback, brake damping, hold, detection, ramp, on_loss, lockstep timeout). Throws
+// faults (fallback, brake damping, hold, detection, ramp, on_loss, lockstep timeout) and
+// the divergence bounds. Throws
 // ConfigError "file:line: path: reason".
 PlantConfig resolve_plant_config(const contract::ScenarioSource& source,
                                  const contract::RunBasics& basics);

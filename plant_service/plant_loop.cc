@@ -34,7 +34,8 @@ PlantLoop::PlantLoop(const contract::RunBasics& run, const PlantConfig& own, std
       gate_(n_, run_id, run.torque_limit, freerun),
       q_meas_(JointVector::Zero(n_)),
       qdot_meas_(JointVector::Zero(n_)),
-      tau_(JointVector::Zero(n_)) {
+      tau_(JointVector::Zero(n_)),
+      divergence_bounds_(own.divergence) {
   pending_.reserve(own.events.size() + 16);
 }
 
@@ -98,6 +99,11 @@ std::uint32_t PlantLoop::advance(std::uint64_t k) {
   }
   plant_.step(tau_);
   return changed;
+}
+
+std::optional<Divergence> PlantLoop::divergence(std::uint64_t k) const {
+  return find_divergence(divergence_bounds_, n_, plant_.state().q.data(),
+                         plant_.state().qdot.data(), k);
 }
 
 msg::LoopStatistics PlantLoop::statistics(bool whole_run) {

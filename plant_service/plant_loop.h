@@ -6,16 +6,19 @@
 // once, in the constructor: no allocation per step.
 //
 // Per step k: apply_events(k) -> measure() -> fill_joint_state / fill_state (state k out) ->
-// offer() every command taken -> (lockstep: barrier().complete()) -> advance(k).
+// offer() every command taken -> (lockstep: barrier().complete()) -> advance(k) -> divergence(k +
+// 1) (out of bounds: the run stops, with state k + 1 the last one out).
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "common/joint_vector.h"
 #include "idl/armloop.h"
 #include "plant_service/command_gate.h"
+#include "plant_service/divergence.h"
 #include "plant_service/lockstep_barrier.h"
 #include "plant_service/loop_statistics.h"
 #include "plant_service/plant.h"
@@ -71,6 +74,9 @@ class PlantLoop {
   // Safe hold and the RK4 step over [t_k, t_k+1); a joint that is lost now passes to its next
   // controller (the gate releases it). Returns the joints whose mode changed (SafeHold::mode).
   std::uint32_t advance(std::uint64_t k);
+  // The arm's state now (state k, after advance(k − 1)) out of the divergence bounds: the run
+  // must stop at once (docs/faults.md, "Verdicts").
+  std::optional<Divergence> divergence(std::uint64_t k) const;
 
   // LoopStatistics of the window (or the whole run: participant "plant-run"), with the gate's
   // refusals by reason.
@@ -102,6 +108,7 @@ class PlantLoop {
   CommandGate gate_;
   std::vector<Pending> pending_;  // in arrival order
   JointVector q_meas_, qdot_meas_, tau_;
+  DivergenceBounds divergence_bounds_;
 };
 
 template <typename Note>

@@ -34,6 +34,8 @@ namespace fdds = eprosima::fastdds::dds;
 
 // Steps between looks at the others' status (watch_peers) when all is well.
 constexpr std::uint64_t kPeerWatchSteps = 64;
+// The loops' result when a state out of the divergence bounds stopped the run (not an exit code).
+constexpr int kDivergedRun = -3;
 
 std::int64_t wall_now_ns() {
   eprosima::fastrtps::rtps::Time_t t;
@@ -243,7 +245,29 @@ class PlantRun {
       for (int channel = 1; channel <= n_; ++channel) take_commands_of(channel);
       advance();
       if (loop_.stats().window_due()) publish_statistics(false);
+      if (k_ + 1 < cfg_.steps && (divergence_ = loop_.divergence(k_ + 1))) {
+        ++k_;
+        return kDivergedRun;
+      }
     }
+    return 0;
+  }
+
+  // Lockstep: state k_ (just reached) out of bounds. Kept for the end of the run.
+  bool diverged() {
+    divergence_ = loop_.divergence(k_);
+    return divergence_.has_value();
+  }
+
+  // The end of a diverged run: state k_ (the one out of bounds) out, so that the recorder has it,
+  // then DONE at that step: the controllers end, the supervisor's verdict says diverged.
+  int end_diverged() {
+    const std::string why = "diverged: " + divergence_->describe(own_.divergence) + ": run stopped";
+    spdlog::error("plant: {}", why);
+    publish_state(k_);
+    publish_statistics(true);
+    io_.flush(std::chrono::seconds(2));
+    status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(k_), why);
     return 0;
   }
 
@@ -264,6 +288,7 @@ class PlantRun {
   bool joined_late_ = false;
   std::uint64_t k_ = 0;
   std::int64_t published_ns_ = 0;
+  std::optional<Divergence> divergence_;  // the state that stopped the run
   msg::PlantState state_;
   msg::JointState joint_;
   msg::JointCommand command_;
@@ -338,6 +363,10 @@ class LockstepDriver : public dds::LoopListener::Target {
       if (run_.loop_.stats().window_due()) run_.publish_statistics(false);
       if (++run_.k_ == run_.cfg_.steps) {
         end_run(0);
+        return;
+      }
+      if (run_.diverged()) {
+        end_run(kDivergedRun);
         return;
       }
       if (!begin_step()) return;
@@ -422,6 +451,7 @@ int PlantRun::run() {
   }
   status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
   const int rc = freerun_ ? loop_freerun() : LockstepDriver(*this, listener_).run();
+  if (rc == kDivergedRun) return end_diverged();
   if (rc != 0) return rc;
   publish_state(cfg_.steps);  // state N carries the torque of the last step
   publish_statistics(true);

@@ -93,4 +93,14 @@ inline constexpr ParamSpec kFaultsSpecs[] = {
 inline constexpr ParamTable kFaults =
     contract::param_table("armloop.scenario.Faults", "plant_service/plant_config.cc", kFaultsSpecs);
 
+// Where the arm counts as diverged (plant_service/divergence.h; docs/faults.md, "Verdicts").
+inline constexpr ParamSpec kDivergenceSpecs[] = {
+    {"max_abs_q_rad", PT::kDouble, dflt(100, "100 (16 turns)"), gt(0), kNoBound, "rad",
+     "a true |q_i| beyond this stops the run: diverged"},
+    {"max_abs_qdot_rad_s", PT::kDouble, dflt(200), gt(0), kNoBound, "rad/s",
+     "a true |q̇_i| beyond this stops the run: diverged"},
+};
+inline constexpr ParamTable kDivergence = contract::param_table(
+    "armloop.scenario.DivergenceBounds", "plant_service/plant_config.cc", kDivergenceSpecs);
+
 }  // namespace armloop::plant::params

@@ -4,11 +4,12 @@
 # no DDS entities, no threads; the recorder takes the DDS message types as plain values).
 armloop_library(supervisor_core
   SOURCES run_config.cc inprocess_runner.cc metrics.cc record_row.cc step_recorder.cc
-          fault_report.cc
+          fault_report.cc verdict.cc
   HEADERS run_config.h inprocess_runner.h metrics.h run_record.h record_row.h step_recorder.h
-          fault_report.h
+          fault_report.h expectations.h verdict.h run_timing.h
   PUBLIC_DEPS armloop::controller_config armloop::plant_config armloop::plant_loop
-              armloop::run_contract armloop::dds_types)
+              armloop::run_contract armloop::dds_types
+  PRIVATE_DEPS spdlog::spdlog)
 
 # Files: run directories, reports, record diffs, sweeps.
 armloop_library(supervisor_io

@@ -77,7 +77,7 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   supervisor::RunTiming timing;
   timing.wall_time_s = wall;
-  timing.steps_per_second = static_cast<double>(cfg.steps) / wall;
+  timing.steps_per_second = static_cast<double>(record.steps.size()) / wall;
   const auto save_weights = [&](const std::string& dir) {
     for (int i = 0; i < cfg.joint_count(); ++i) {
       const std::string saved = controller::save_controller_weights(
@@ -87,12 +87,13 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
     }
   };
   try {
-    supervisor::finish_run(out_dir, cfg, mode, record, timing, figures, save_weights);
+    const supervisor::Verdict verdict =
+        supervisor::finish_run(out_dir, cfg, mode, record, timing, {}, figures, save_weights);
+    return supervisor::verdict_exit_code(verdict.status);
   } catch (const InputError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
     return cli::kExitFailure;
   }
-  return cli::kExitOk;
 }
 
 int compare_command(const std::vector<std::string>& runs, const std::string& plot) {

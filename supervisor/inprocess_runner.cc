@@ -39,6 +39,13 @@ void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& 
       record.events.push_back({k, t, "payload", e.value, 0});
     }
     const plant::PlantState& state = plant.state();
+    // A state out of bounds stops the run at once, as the plant does (plant_loop.h): the record
+    // ends at step k − 1, the last one whose torque the state answers.
+    if (const auto d =
+            plant::find_divergence(cfg.plant.divergence, n, state.q.data(), state.qdot.data(), k)) {
+      record.divergence = d;
+      break;
+    }
     sensor.measure(state.q, state.qdot, arm.q, arm.qdot);
     controller::sample_reference(cfg, k, arm, q_d_next);
 
@@ -67,6 +74,10 @@ void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& 
     }
     plant.step(tau);
     if (options.progress && (k + 1) % progress_every == 0) options.progress(k + 1);
+  }
+  if (!record.divergence) {  // the final state N, as the recorder checks it
+    record.divergence = plant::find_divergence(cfg.plant.divergence, n, plant.state().q.data(),
+                                               plant.state().qdot.data(), cfg.steps);
   }
   for (const auto& c : controllers) record.guard_events.push_back(c->guard_events());
 }

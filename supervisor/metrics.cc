@@ -93,7 +93,7 @@ RunMetrics compute_metrics(const RunConfig& cfg, const RunRecord& record) {
   };
   for (std::size_t e = 0; e < scenario_events.size(); ++e) {
     const EventRow& ev = *scenario_events[e];
-    EventMetrics em{ev.t, ev.step, ev.kind, ev.value, std::nullopt};
+    EventMetrics em{ev.t, ev.step, ev.kind, ev.value, std::nullopt, false};
     const std::size_t begin = row_at(ev.step);
     const std::size_t end =
         e + 1 < scenario_events.size() ? row_at(scenario_events[e + 1]->step) : steps;
@@ -104,7 +104,10 @@ RunMetrics compute_metrics(const RunConfig& cfg, const RunRecord& record) {
         if (std::abs(r.q - r.q_d) > cfg.settle_band_rad) last_outside = k;
       }
     }
-    if (!last_outside) {
+    em.left_band = last_outside.has_value();
+    if (begin >= end) {
+      // The record ends before the event (a run stopped early): it never came to settle.
+    } else if (!last_outside) {
       em.settle_time_s = 0.0;
     } else if (*last_outside + 1 < end) {
       em.settle_time_s = static_cast<double>(record.steps[*last_outside + 1].step - ev.step) * dt;

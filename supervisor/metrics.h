@@ -33,6 +33,7 @@ struct EventMetrics {
   std::string kind;
   double value = 0;
   std::optional<double> settle_time_s;  // until every joint stays within the band; none: never
+  bool left_band = false;  // some joint left the band after the event (else settle_time_s is 0)
 };
 
 struct RunMetrics {

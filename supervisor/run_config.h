@@ -14,6 +14,7 @@
 #include "controller_service/controller_config.h"
 #include "idl/scenario.pb.h"
 #include "plant_service/plant_config.h"
+#include "supervisor/expectations.h"
 #include "run_contract/run_basics.h"
 #include "run_contract/scenario_file.h"
 
@@ -28,6 +29,7 @@ struct RunConfig : contract::RunBasics {
   std::vector<controller::ControllerSpec> controllers;  // one per joint
   double transient_s = 0.5;                             // metrics after the transient [s]
   double settle_band_rad = 0.01;  // settling: |e| stays within this band [rad]
+  Expectations expect;            // what the run must reach (supervisor/verdict.h judges it)
 
   std::string controller_label() const;  // one label, or "a,b" when joints differ
 };

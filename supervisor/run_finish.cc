@@ -7,19 +7,19 @@
 
 namespace armloop::supervisor {
 
-RunMetrics finish_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
-                      const RunRecord& record, const RunTiming& timing, bool figures,
-                      const std::function<void(const std::string& dir)>& save_weights) {
+Verdict finish_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
+                   const RunRecord& record, const RunTiming& timing, const RunEnd& end,
+                   bool figures, const std::function<void(const std::string& dir)>& save_weights) {
   const RunMetrics metrics = compute_metrics(cfg, record);
-  write_run(dir, cfg, mode, record, metrics, timing);
+  const Verdict verdict = judge_run(cfg, record, metrics, timing, end);
+  write_run(dir, cfg, mode, record, metrics, timing, verdict);
   save_weights(dir);
   if (figures) draw_figures(dir);
-  print_summary(cfg, metrics, timing, dir);
-  return metrics;
+  print_summary(cfg, record.steps.size(), metrics, timing, verdict, dir);
+  return verdict;
 }
 
-std::string report_faults(const RunConfig& cfg, const RunRecord& record) {
-  std::string unscripted;
+void report_faults(const RunConfig& cfg, const RunRecord& record) {
   for (const FaultEntry& e : fault_entries(cfg, record)) {
     spdlog::warn(
         "supervisor: joint {} lost at step {} ({} periods after its newest command), "
@@ -28,12 +28,7 @@ std::string report_faults(const RunConfig& cfg, const RunRecord& record) {
         e.live_step ? std::to_string(*e.live_step) : std::string("never"),
         e.handover_jump ? fmt::format("{:.3g} N·m", *e.handover_jump) : std::string("unknown"),
         e.scripted ? "" : " (not scripted)");
-    if (!e.scripted && unscripted.empty()) {
-      unscripted = "joint " + std::to_string(e.joint) + " lost at step " +
-                   std::to_string(e.lost_step) + " without a scripted fault";
-    }
   }
-  return unscripted;
 }
 
 LoopTiming loop_timing(const msg::LoopStatistics& s) {

@@ -11,20 +11,21 @@
 #include "supervisor/run_config.h"
 #include "supervisor/run_record.h"
 #include "supervisor/run_writer.h"
+#include "supervisor/verdict.h"
 
 namespace armloop::supervisor {
 
-// Computes the metrics, writes the run directory `dir` (run_writer.h), calls `save_weights(dir)`
-// (in-process: from the controllers; distributed: the checkpoints received), draws the figures if
-// asked and prints the summary. Throws InputError naming a file that cannot be written (before
-// the figures).
-RunMetrics finish_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
-                      const RunRecord& record, const RunTiming& timing, bool figures,
-                      const std::function<void(const std::string& dir)>& save_weights);
+// Computes the metrics and the verdict (verdict.h; `end`: how the run ended), writes the run
+// directory `dir` (run_writer.h), calls `save_weights(dir)` (in-process: from the controllers;
+// distributed: the checkpoints received), draws the figures if asked and prints the summary with
+// the verdict. Returns the verdict (its exit code is the run's). Throws InputError naming a file
+// that cannot be written (before the figures).
+Verdict finish_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
+                   const RunRecord& record, const RunTiming& timing, const RunEnd& end,
+                   bool figures, const std::function<void(const std::string& dir)>& save_weights);
 
-// Warns of each loss of a joint's controller (fault_report.h); returns the first loss that no
-// scripted fault explains ("joint 2 lost at step 610 without a scripted fault"), or "".
-std::string report_faults(const RunConfig& cfg, const RunRecord& record);
+// Warns of each loss of a joint's controller (fault_report.h); the verdict judges them.
+void report_faults(const RunConfig& cfg, const RunRecord& record);
 
 // The plant's whole-run LoopStatistics ("plant-run") as the summary's loop timing.
 LoopTiming loop_timing(const msg::LoopStatistics& s);

@@ -3,9 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "plant_service/divergence.h"
 
 namespace armloop::supervisor {
 
@@ -56,6 +59,9 @@ struct RunRecord {
   std::vector<std::uint64_t> guard_events;  // per joint
   // Distributed runs: the commands the plant refused, by reason (empty in-process).
   std::vector<std::pair<std::string, std::uint64_t>> rejected;
+  // The state that stopped the run (plant_service/divergence.h): the record ends at the step
+  // before it.
+  std::optional<plant::Divergence> divergence;
 
   const JointRow& at(std::size_t step, int joint) const {
     return joints[step * static_cast<std::size_t>(joint_count) + static_cast<std::size_t>(joint)];

@@ -36,11 +36,26 @@ void draw_figures(const std::string& dir) {
   if (std::system(cmd.c_str()) != 0) spdlog::warn("figures could not be drawn ({})", cmd);
 }
 
-void print_summary(const RunConfig& cfg, const RunMetrics& m, const RunTiming& t,
-                   const std::string& dir) {
-  std::printf("scenario %s  controller %s  %llu steps  %.2f s wall  (%.0f steps/s)\n",
-              cfg.name.c_str(), cfg.controller_label().c_str(),
-              static_cast<unsigned long long>(cfg.steps), t.wall_time_s, t.steps_per_second);
+namespace {
+
+// "0.412 s", "0 s (never left the band)", "never", "not reached (the run ended before)".
+std::string settle_text(const EventMetrics& e) {
+  if (e.settle_time_s) {
+    return e.left_band ? std::to_string(*e.settle_time_s) + " s" : "0 s (never left the band)";
+  }
+  return e.left_band ? "never" : "not reached (the record ends before it)";
+}
+
+}  // namespace
+
+void print_summary(const RunConfig& cfg, std::uint64_t recorded, const RunMetrics& m,
+                   const RunTiming& t, const Verdict& verdict, const std::string& dir) {
+  const std::string steps = recorded == cfg.steps
+                                ? std::to_string(cfg.steps)
+                                : std::to_string(recorded) + " of " + std::to_string(cfg.steps);
+  std::printf("scenario %s  controller %s  %s steps  %.2f s wall  (%.0f steps/s)\n",
+              cfg.name.c_str(), cfg.controller_label().c_str(), steps.c_str(), t.wall_time_s,
+              t.steps_per_second);
   std::printf("%5s %11s %11s %11s %11s %11s %8s %10s %11s %11s\n", "joint", "rms [rad]",
               "max [rad]", "max>tr", "max|u|", "TV(u)", "adapt", "gain drift", "model rms",
               "persist rms");
@@ -57,7 +72,7 @@ void print_summary(const RunConfig& cfg, const RunMetrics& m, const RunTiming& t
   }
   for (const auto& e : m.events) {
     std::printf("event %-8s %6.3f at t = %.3f s: settle %s\n", e.kind.c_str(), e.value, e.t,
-                e.settle_time_s ? (std::to_string(*e.settle_time_s) + " s").c_str() : "never");
+                settle_text(e).c_str());
   }
   if (t.loop) {
     const LoopTiming& l = *t.loop;
@@ -69,6 +84,13 @@ void print_summary(const RunConfig& cfg, const RunMetrics& m, const RunTiming& t
         static_cast<unsigned long long>(l.soft_timeouts));
   }
   std::printf("run directory: %s\n", dir.c_str());
+  std::printf("verdict: %s (exit %d)\n", verdict_name(verdict.status),
+              verdict_exit_code(verdict.status));
+  for (const std::string& p : verdict.problems) std::printf("  - %s\n", p.c_str());
+  for (const std::string& a : verdict.allowed) std::printf("  allowed: %s\n", a.c_str());
+  for (const ExpectationCheck& c : verdict.expectations) {
+    if (c.met) std::printf("  met: %s\n", c.describe().c_str());
+  }
 }
 
 }  // namespace armloop::supervisor

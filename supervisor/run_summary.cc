@@ -64,6 +64,15 @@ const FieldDescriptor* processes_field() {
       summary::TimingSummary::kProcessesFieldNumber);
 }
 
+// Fields a summary written before them lacks, read as empty: the verdict (its status "" shows as
+// "-" in `armloop compare`) and an event's left_band.
+bool added_later(const FieldDescriptor* f) {
+  return f == summary::RunSummary::descriptor()->FindFieldByNumber(
+                  summary::RunSummary::kVerdictFieldNumber) ||
+         f == summary::EventSummary::descriptor()->FindFieldByNumber(
+                  summary::EventSummary::kLeftBandFieldNumber);
+}
+
 // The generated types as protobuf's JSON printer sees them (what MessageToJsonString uses), less
 // the `hidden` fields. always_print_primitive_fields writes an empty repeated field as [] and has
 // no per-field exception: a list that must be absent when empty is hidden from its type instead.
@@ -150,7 +159,7 @@ void check_fields(const pb::Struct& json, pb::Message& m, const std::string& whe
     const std::string at = where.empty() ? f->name() : where + "." + f->name();
     const auto it = json.fields().find(f->name());
     if (it == json.fields().end()) {
-      if (f->has_optional_keyword() || f == processes_field()) continue;
+      if (f->has_optional_keyword() || f == processes_field() || added_later(f)) continue;
       throw InputError(path + ": field " + at + " is missing");
     }
     const Value& v = it->second;
@@ -159,11 +168,17 @@ void check_fields(const pb::Struct& json, pb::Message& m, const std::string& whe
     };
     if (f->message_type() == Value::descriptor()) {
       if (!v.has_number_value() && !v.has_null_value()) throw wrong("a number or null");
-    } else if (f->is_repeated()) {  // every list of the schema is one of objects
+    } else if (f->is_repeated()) {  // lists of objects, and of strings (verdict.problems)
       if (!v.has_list_value()) throw wrong("a list");
       for (int k = 0; k < v.list_value().values_size(); ++k) {
         const Value& e = v.list_value().values(k);
         const std::string ek = at + "[" + std::to_string(k) + "]";
+        if (f->cpp_type() == FieldDescriptor::CPPTYPE_STRING) {
+          if (!e.has_string_value()) {
+            throw InputError(path + ": field " + ek + ": " + kind_name(e) + ", expected a string");
+          }
+          continue;
+        }
         if (!e.has_struct_value()) {
           throw InputError(path + ": field " + ek + ": " + kind_name(e) + ", expected an object");
         }
@@ -270,7 +285,33 @@ summary::EventSummary event_summary(const EventMetrics& e) {
   s.set_step(u32(e.step, "events[].step"));
   s.set_kind(e.kind);
   s.set_value(e.value);
+  s.set_left_band(e.left_band);
   set_number(*s.mutable_settle_time_s(), e.settle_time_s);
+  return s;
+}
+
+summary::VerdictSummary verdict_summary(const Verdict& v) {
+  summary::VerdictSummary s;
+  s.set_status(verdict_name(v.status));
+  s.set_exit_code(static_cast<std::uint32_t>(verdict_exit_code(v.status)));
+  for (const std::string& p : v.problems) s.add_problems(p);
+  for (const std::string& a : v.allowed) s.add_allowed(a);
+  for (const ExpectationCheck& c : v.expectations) {
+    summary::ExpectationSummary& x = *s.add_expectations();
+    x.set_name(c.name);
+    x.set_joint(static_cast<std::uint32_t>(c.joint));
+    x.set_event(static_cast<std::uint32_t>(c.event));
+    x.set_limit(c.limit);
+    x.set_met(c.met);
+    set_number(*x.mutable_value(), c.value);
+  }
+  if (v.divergence) {
+    summary::DivergenceSummary& d = *s.mutable_divergence();
+    d.set_joint(static_cast<std::uint32_t>(v.divergence->joint));
+    d.set_step(u32(v.divergence->step, "verdict.divergence.step"));
+    d.set_quantity(v.divergence->quantity());
+    set_number(*d.mutable_value(), v.divergence->value);
+  }
   return s;
 }
 
@@ -351,7 +392,7 @@ summary::RejectedCommands rejected_summary(
 
 summary::RunSummary run_summary(const RunConfig& cfg, const std::string& mode, const RunRecord& rec,
                                 const RunMetrics& metrics, const RunTiming& timing,
-                                const std::string& record_sha256) {
+                                const Verdict& verdict, const std::string& record_sha256) {
   summary::RunSummary s;
   s.set_scenario(cfg.name);
   s.set_mode(mode);
@@ -363,6 +404,7 @@ summary::RunSummary run_summary(const RunConfig& cfg, const std::string& mode, c
   s.set_steps_recorded(u32(rec.steps.size(), "steps_recorded"));
   s.set_samples_lost(u32(rec.samples_lost, "samples_lost"));
   s.set_complete(rec.samples_lost == 0 && rec.steps.size() == rec.steps_expected);
+  *s.mutable_verdict() = verdict_summary(verdict);
   s.set_record_sha256(record_sha256);
   add_metrics(metrics, rec.controller, s);
   for (const FaultEntry& f : fault_entries(cfg, rec)) *s.add_faults() = fault_summary(f);
@@ -463,6 +505,11 @@ std::string comparison_table(const std::vector<summary::RunSummary>& runs) {
   for (const auto& s : runs) out += column((s.scenario() + ":" + s.controller()).substr(0, 22));
   out += "\n";
   if (runs.empty()) return out;
+  out += left("verdict", 32);
+  for (const auto& s : runs) {
+    out += column(s.verdict().status().empty() ? "-" : s.verdict().status());
+  }
+  out += "\n";
   const pb::Descriptor* joint = summary::JointSummary::descriptor();
   for (int j = 0; j < runs[0].joints_size(); ++j) {
     for (const int number : kComparedJointFields) {

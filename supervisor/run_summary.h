@@ -15,6 +15,7 @@
 #include "supervisor/run_config.h"
 #include "supervisor/run_record.h"
 #include "supervisor/run_writer.h"
+#include "supervisor/verdict.h"
 
 namespace armloop::supervisor {
 
@@ -22,6 +23,7 @@ namespace armloop::supervisor {
 // Non-finite numbers and absent optional ones become null in the google.protobuf.Value fields.
 summary::JointSummary joint_summary(const JointMetrics& j, const std::string& controller);
 summary::EventSummary event_summary(const EventMetrics& e);
+summary::VerdictSummary verdict_summary(const Verdict& v);
 // joints[] (with the joints' controller labels, 1-based joint i at labels[i - 1]) and events[].
 void add_metrics(const RunMetrics& m, const std::vector<std::string>& labels,
                  summary::RunSummary& s);
@@ -36,7 +38,7 @@ summary::RejectedCommands rejected_summary(
 // The whole summary of a run whose record.csv has the hex SHA-256 `record_sha256`.
 summary::RunSummary run_summary(const RunConfig& cfg, const std::string& mode, const RunRecord& rec,
                                 const RunMetrics& metrics, const RunTiming& timing,
-                                const std::string& record_sha256);
+                                const Verdict& verdict, const std::string& record_sha256);
 
 // --- the file -----------------------------------------------------------------------------------
 // The text of summary.json: pretty-printed, every key of the schema that is not optional present

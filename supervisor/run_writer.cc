@@ -161,7 +161,8 @@ std::string sha256_file(const std::string& path) {
 }
 
 std::string write_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
-                      const RunRecord& rec, const RunMetrics& metrics, const RunTiming& timing) {
+                      const RunRecord& rec, const RunMetrics& metrics, const RunTiming& timing,
+                      const Verdict& verdict) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the run directory: " + ec.message());
@@ -170,7 +171,7 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   write_pb(dir + "/record.pb", cfg, mode, rec);
   write_events(dir + "/events.csv", rec);
   const std::string sha = sha256_file(csv);
-  const std::string json = summary_json(run_summary(cfg, mode, rec, metrics, timing, sha));
+  const std::string json = summary_json(run_summary(cfg, mode, rec, metrics, timing, verdict, sha));
   auto out = open_out(dir + "/summary.json");
   out << json;
   if (!out) throw InputError(dir + "/summary.json: write failed");

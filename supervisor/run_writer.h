@@ -9,36 +9,10 @@
 #include "supervisor/metrics.h"
 #include "supervisor/run_config.h"
 #include "supervisor/run_record.h"
+#include "supervisor/run_timing.h"
+#include "supervisor/verdict.h"
 
 namespace armloop::supervisor {
-
-// A process of a distributed run, as its status reported it.
-struct ProcessInfo {
-  std::string participant;  // "plant", "controller-1", ...
-  std::string host;
-  std::uint32_t pid = 0;
-  double startup_s = 0;  // process start -> ready [s]
-};
-
-// The plant's loop statistics over a distributed run (from its LoopStatistics samples).
-struct LoopTiming {
-  double latency_p50_us = 0, latency_p99_us = 0, latency_p999_us = 0;  // state out -> command in
-  double latency_max_us = 0;
-  double period_mean_us = 0, period_stddev_us = 0, period_max_us = 0;  // step start to start
-  // freerun: |period − dt|, the period between the plant's wake-ups (nearest-rank percentiles)
-  double jitter_p50_us = 0, jitter_p99_us = 0, jitter_p999_us = 0, jitter_max_us = 0;
-  std::uint64_t missed_deadlines = 0;       // freerun overruns
-  std::uint64_t soft_timeouts = 0;          // lockstep slow waits
-  std::uint64_t max_command_age_steps = 0;  // freerun: stalest command
-};
-
-struct RunTiming {
-  double wall_time_s = 0;
-  double steps_per_second = 0;
-  std::optional<LoopTiming> loop;      // distributed runs only
-  std::optional<double> first_step_s;  // distributed: supervisor process start -> run start
-  std::vector<ProcessInfo> processes;  // distributed runs only
-};
 
 // The CSV header for n joints (t; per joint q, qdot, qd, qhat, u, k1..k3, adapt, qmeas, qdotmeas,
 // em, eu, sens_model, sens_true; payload_kg).
@@ -48,7 +22,8 @@ std::string record_csv_header(int joint_count);
 // (supervisor/run_summary.h). Returns the SHA-256 of record.csv, which summary.json also carries.
 // Throws InputError naming the file on I/O failure.
 std::string write_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
-                      const RunRecord& record, const RunMetrics& metrics, const RunTiming& timing);
+                      const RunRecord& record, const RunMetrics& metrics, const RunTiming& timing,
+                      const Verdict& verdict);
 
 // Hex SHA-256 of a file's bytes (OpenSSL). Throws InputError if it cannot be read.
 std::string sha256_file(const std::string& path);

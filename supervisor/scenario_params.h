@@ -45,7 +45,10 @@ inline std::vector<contract::ParamTable> scenario_param_tables() {
           run::kFault,
           run::kKillController,
           run::kCommandWindow,
-          run::kCorruptCommands};
+          run::kCorruptCommands,
+          plant_p::kDivergence,
+          params::kExpectations,
+          params::kJointExpectation};
 }
 
 // The fields that hold the scenario's structure: nested messages, lists of messages, the choices
@@ -67,6 +70,14 @@ inline std::vector<contract::StructuralField> scenario_structural_fields() {
       {kScenario, "faults",
        "what the plant does with a lost controller, and scripted faults "
        "(docs/faults.md)"},
+      {kScenario, "divergence",
+       "where the run counts as diverged: stopped at once, exit 3 (docs/faults.md, "
+       "\"Verdicts\")"},
+      {kScenario, "expect",
+       "what the run must reach, checked like a test, and what may happen without making it "
+       "degraded (docs/faults.md, \"Verdicts\")"},
+      {"armloop.scenario.Expectations", "joint",
+       "per joint (its own entry, else the entry with joint 0); none: no bound"},
       {"armloop.scenario.Arm", "links",
        "one per link, base to tip, at most 16; none: the paper's two-link arm (l = 0.5, 0.5 m; "
        "m = 10, 8 kg; no friction)"},

@@ -37,6 +37,12 @@ void StepRecorder::take_state(const msg::PlantState& s) {
   st.safe_hold_mask = s.safe_hold_mask();
   st.lost_mask = s.lost_mask();
   if (k == spec_.steps) final_state_ = true;
+  if (!divergence_ || k < divergence_->step) {
+    if (const auto d = plant::find_divergence(spec_.divergence, n_, s.q_true().data(),
+                                              s.qdot_true().data(), k)) {
+      divergence_ = d;
+    }
+  }
   for (int j = 0; j < n_; ++j) {
     const auto u = static_cast<std::size_t>(j);
     if (k < spec_.steps) {
@@ -90,7 +96,7 @@ void StepRecorder::take_statistics(const msg::LoopStatistics& s) {
 
 // A joint the plant held is excused from commands (the record marks the gap with fault events).
 std::uint64_t StepRecorder::advance() {
-  for (; recorded_ < spec_.steps; ++recorded_) {
+  for (; recorded_ < end_step(); ++recorded_) {
     if (!step_complete(recorded_)) break;
   }
   return recorded_;
@@ -142,10 +148,11 @@ RunRecord StepRecorder::take_record(const contract::Reference& reference,
                       std::to_string(reference.joint_count()) + " joints, the record " +
                       std::to_string(n_));
   }
-  const std::uint64_t steps = spec_.steps;
+  const std::uint64_t steps = end_step();
   RunRecord rec;
   rec.joint_count = n_;
-  rec.steps_expected = steps;
+  rec.steps_expected = spec_.steps;
+  rec.divergence = divergence_;
   rec.steps.reserve(steps);
   rec.controller = std::move(labels);
   rec.events = std::move(events);

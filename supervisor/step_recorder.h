@@ -13,6 +13,9 @@
 //   - which steps are complete (state k and every joint's command k), and which commands are
 //     excused because the plant held the joint (a state within loss_after_steps + 2 after k
 //     reports it in safe hold);
+//   - where the run diverged: the first state out of the divergence bounds (checked as the plant
+//     and the in-process runner check it), after which the plant stopped: the record ends before
+//     it;
 //   - the fault events from the states' masks (joint_lost, handover, joint_live, at the step
 //     whose torque they first shape, k − 1 for state k) and samples_lost (steps 0..N−1 that are
 //     not complete).
@@ -30,6 +33,7 @@
 
 #include "idl/armloop.h"
 #include "plant_service/command_gate.h"
+#include "plant_service/divergence.h"
 #include "run_contract/reference.h"
 #include "supervisor/run_record.h"
 
@@ -42,6 +46,7 @@ struct RecorderSpec {
   std::uint64_t loss_after_steps = 3;  // SafeHoldParams::loss_after_steps (the detection window)
   std::optional<double> torque_limit;  // the scenario's [N·m]
   std::uint64_t run_id = 0;            // samples of other runs are ignored
+  plant::DivergenceBounds divergence;  // the plant's (PlantConfig::divergence)
 };
 
 class StepRecorder {
@@ -62,6 +67,14 @@ class StepRecorder {
   std::uint64_t advance();
   std::uint64_t recorded() const { return recorded_; }   // steps 0..recorded()−1 are complete
   bool has_final_state() const { return final_state_; }  // state N arrived
+  // The first state out of the divergence bounds, if any arrived.
+  const std::optional<plant::Divergence>& divergence() const { return divergence_; }
+  // The steps the record holds: N, or up to the diverged state's.
+  std::uint64_t end_step() const { return divergence_ ? divergence_->step : spec_.steps; }
+  // Every step of the record is complete: up to the diverged state, or every step and state N.
+  bool finished() const {
+    return divergence_ ? recorded_ >= divergence_->step : recorded_ >= spec_.steps && final_state_;
+  }
   // State k and every joint's command k arrived, or the plant held the joints without one (false
   // for k >= N and after take_record).
   bool step_complete(std::uint64_t k) const;
@@ -72,9 +85,10 @@ class StepRecorder {
 
   // The record (once; throws std::logic_error after that): `labels` its controllers (one per
   // joint), `events` the scenario's (first; the fault events follow, ordered by step), q_d from
-  // `reference` at t = k dt (throws ConfigError if it has fewer than n joints). Steps without a
-  // state are left out; where no state k + 1 reports the applied torque, u is the command limited
-  // as the plant would. The rows move out and the samples are released afterwards.
+  // `reference` at t = k dt (throws ConfigError if it has fewer than n joints). It ends before a
+  // diverged state (RunRecord::divergence names it). Steps without a state are left out; where no
+  // state k + 1 reports the applied torque, u is the command limited as the plant would. The rows
+  // move out and the samples are released afterwards.
   RunRecord take_record(const contract::Reference& reference, std::vector<std::string> labels,
                         std::vector<EventRow> events);
 
@@ -104,7 +118,8 @@ class StepRecorder {
   // Per joint: the step of the newest diagnostics taken, and its guard-event count.
   std::vector<std::pair<std::uint64_t, std::uint64_t>> guard_events_;
   std::optional<msg::LoopStatistics> run_stats_;
-  std::uint64_t recorded_ = 0;  // steps 0..recorded_−1 are complete
+  std::optional<plant::Divergence> divergence_;  // the earliest state out of bounds
+  std::uint64_t recorded_ = 0;                   // steps 0..recorded_−1 are complete
   bool final_state_ = false;
   bool released_ = false;  // take_record ran: the samples are gone
 };

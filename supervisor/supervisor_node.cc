@@ -55,6 +55,7 @@ class SupervisorRun {
     spec.loss_after_steps = cfg_.plant.safe_hold.loss_after_steps;
     spec.torque_limit = cfg_.torque_limit;
     spec.run_id = run_id_;
+    spec.divergence = cfg_.plant.divergence;
     recorder_ = std::make_unique<StepRecorder>(spec);  // every step's storage, allocated once
   }
 
@@ -152,7 +153,9 @@ class SupervisorRun {
       const std::uint64_t recorded = recorder_->advance();
       progress.reached(recorded);
       const bool plant_done = peers_.plant_done();
-      if (plant_done && recorded >= cfg_.steps && recorder_->has_final_state()) return true;
+      // Every step and state N; or, when a state was out of bounds, every step before it (the
+      // plant stopped there and said DONE: the verdict says diverged).
+      if (plant_done && recorder_->finished()) return true;
       if (plant_done && Clock::now() - last_sample > std::chrono::seconds(2)) {
         why = "the plant finished but samples are missing, first at " + recorder_->first_missing();
         return false;
@@ -196,7 +199,7 @@ class SupervisorRun {
     RunTiming t;
     t.wall_time_s = wall;
     t.first_step_s = first_step_s_;
-    t.steps_per_second = static_cast<double>(cfg_.steps) / wall;
+    t.steps_per_second = static_cast<double>(recorder_->recorded()) / wall;
     if (const auto& stats = recorder_->run_statistics(); stats) t.loop = loop_timing(*stats);
     for (int i = 0; i <= n_; ++i) {
       if (const msg::ParticipantStatus* s = peers_.last(i)) {
@@ -210,33 +213,36 @@ class SupervisorRun {
   int write(double wall, const std::string& failure) {
     const std::string dir = o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir;
     const RunRecord rec = take_record();  // the samples go: the run directory's writers need room
+    const std::uint32_t recorded = static_cast<std::uint32_t>(rec.steps.size());
+    RunEnd end;
+    end.failure = failure;
+    end.interrupted = stop_requested();
+    if (end.failure.empty() && !rec.divergence && rec.steps.size() < cfg_.steps) {
+      end.failure = "the record ends at step " + std::to_string(rec.steps.size()) + " of " +
+                    std::to_string(cfg_.steps);
+    }
+    Verdict verdict;
     try {
-      finish_run(dir, cfg_, o_.mode, rec, timing(wall), o_.figures,
-                 [&](const std::string& d) { write_checkpoints(d); });
+      verdict = finish_run(dir, cfg_, o_.mode, rec, timing(wall), end, o_.figures,
+                           [&](const std::string& d) { write_checkpoints(d); });
     } catch (const InputError& e) {
       spdlog::error("supervisor: {}", e.what());
-      status_.publish(msg::PARTICIPANT_FAILED, run_id_, 0, e.what());
-      return 1;
-    }
-    const bool complete = rec.samples_lost == 0 && rec.steps.size() == cfg_.steps;
-    const std::string unscripted = report_faults(cfg_, rec);
-    if (!unscripted.empty()) {
-      // The plant contained it and the record shows it; faults.on_loss: end makes it fatal.
-      std::fprintf(stderr, "armloop-supervisor: warning: %s (see summary.json faults)\n",
-                   unscripted.c_str());
-    }
-    if (!failure.empty() || !complete) {
-      const std::string why =
-          failure.empty() ? std::to_string(rec.samples_lost) + " steps lost" : failure;
-      std::fprintf(stderr, "armloop-supervisor: run incomplete: %s\n", why.c_str());
-      status_.publish(msg::PARTICIPANT_FAILED, run_id_,
-                      static_cast<std::uint32_t>(recorder_->recorded()), why);
+      status_.publish(msg::PARTICIPANT_FAILED, run_id_, recorded, e.what());
       status_.flush();
       return 1;
     }
-    status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
+    report_faults(cfg_, rec);  // each loss, logged (the verdict lists them)
+    const std::string line = verdict.line();
+    if (verdict.status != VerdictStatus::kOk) {
+      std::fprintf(stderr, "armloop-supervisor: verdict %s\n", line.c_str());
+    }
+    // The verdict on the status, for `armloop top` and the launcher: DONE when the run reached
+    // its end (whatever the verdict), FAILED when it did not. The message field holds 255 bytes.
+    const bool reached_end = failure.empty() && !end.interrupted;
+    status_.publish(reached_end ? msg::PARTICIPANT_DONE : msg::PARTICIPANT_FAILED, run_id_,
+                    recorded, "verdict " + line.substr(0, 240));
     status_.flush();
-    return 0;
+    return verdict_exit_code(verdict.status);
   }
 
   // Each joint's checkpoint received, where the scenario saves one. Throws InputError.

@@ -25,6 +25,8 @@ find_package(orocos_kdl REQUIRED)
 armloop_test(arm_dynamics_kdl_test SOURCES plant_service/arm_dynamics_kdl_test.cc
              DEPS armloop::plant_core ${orocos_kdl_LIBRARIES} LABELS unit)
 armloop_test(plant_test SOURCES plant_service/plant_test.cc DEPS armloop::plant_core LABELS unit)
+armloop_test(divergence_test SOURCES plant_service/divergence_test.cc DEPS armloop::plant_core
+             LABELS unit)
 armloop_test(torque_csv_test SOURCES plant_service/torque_csv_test.cc
              DEPS armloop::plant_replay LABELS unit)
 armloop_test(dds_types_test SOURCES idl/dds_types_test.cc DEPS armloop::dds_types armloop::common
@@ -71,6 +73,8 @@ armloop_test(run_config_test SOURCES supervisor/run_config_test.cc
 armloop_test(inprocess_runner_test SOURCES supervisor/inprocess_runner_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 armloop_test(metrics_test SOURCES supervisor/metrics_test.cc DEPS armloop::supervisor_core
+             LABELS unit)
+armloop_test(verdict_test SOURCES supervisor/verdict_test.cc DEPS armloop::supervisor_core
              LABELS unit)
 armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
              DEPS armloop::supervisor_core LABELS unit)

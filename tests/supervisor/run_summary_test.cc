@@ -87,8 +87,9 @@ struct KnownRun {
   }
 
   std::string mode_ = "inprocess";
+  Verdict verdict;
   summary::RunSummary summary() const {
-    return run_summary(cfg, mode_, rec, metrics, timing, "abc123");
+    return run_summary(cfg, mode_, rec, metrics, timing, verdict, "abc123");
   }
   std::string json() const { return summary_json(summary()); }
 };
@@ -287,6 +288,8 @@ TEST(RunSummary, KeysAreWrittenInTheSchemasOrder) {
   run.timing.processes.resize(1);
   run.metrics.joints.resize(1);
   run.metrics.events.resize(1);
+  run.verdict.expectations.resize(1);
+  run.verdict.divergence = plant::Divergence{};
   std::vector<std::string> expected;
   for (const std::string& path : summary_key_paths()) {
     std::string key = path.substr(path.rfind('.') == std::string::npos ? 0 : path.rfind('.') + 1);
@@ -417,6 +420,58 @@ TEST(RunSummary, ACountBeyondTheSchemasUint32IsRefused) {
   EXPECT_THROW(run.summary(), InputError);
 }
 
+TEST(RunSummary, TheVerdictHasItsStatusExitCodeReasonsChecksAndDivergence) {
+  KnownRun run;
+  run.verdict.status = VerdictStatus::kDiverged;
+  run.verdict.problems = {"diverged: joint 2 at step 58: qdot = nan rad/s (bound 200)"};
+  run.verdict.allowed = {"joint 1 lost at step 500 (scripted fault), back at step 800"};
+  run.verdict.expectations = {{"max_error_after_transient_rad", 1, 0, 0.01, 0.004, true},
+                              {"settle_within_s", 0, 2, 0.1, std::nullopt, false}};
+  run.verdict.divergence = plant::Divergence{58, 2, true, std::nan("")};
+  const std::string json = run.json();
+  const Struct s = parsed(json);
+  const Struct& v = at(s, "verdict").struct_value();
+  EXPECT_EQ(at(v, "status").string_value(), "diverged");
+  EXPECT_EQ(at(v, "exit_code").number_value(), 3);
+  ASSERT_EQ(at(v, "problems").list_value().values_size(), 1);
+  EXPECT_EQ(at(v, "problems").list_value().values(0).string_value(),
+            "diverged: joint 2 at step 58: qdot = nan rad/s (bound 200)");
+  EXPECT_EQ(at(v, "allowed").list_value().values(0).string_value(),
+            "joint 1 lost at step 500 (scripted fault), back at step 800");
+  const auto& checks = at(v, "expectations").list_value();
+  ASSERT_EQ(checks.values_size(), 2);
+  const Struct& c1 = checks.values(0).struct_value();
+  EXPECT_EQ(at(c1, "name").string_value(), "max_error_after_transient_rad");
+  EXPECT_EQ(at(c1, "joint").number_value(), 1);
+  EXPECT_EQ(at(c1, "limit").number_value(), 0.01);
+  EXPECT_EQ(at(c1, "value").number_value(), 0.004);
+  EXPECT_TRUE(at(c1, "met").bool_value());
+  const Struct& c2 = checks.values(1).struct_value();
+  EXPECT_EQ(at(c2, "event").number_value(), 2);
+  EXPECT_TRUE(at(c2, "value").has_null_value());
+  EXPECT_FALSE(at(c2, "met").bool_value());
+  const Struct& d = at(v, "divergence").struct_value();
+  EXPECT_EQ(at(d, "joint").number_value(), 2);
+  EXPECT_EQ(at(d, "step").number_value(), 58);
+  EXPECT_EQ(at(d, "quantity").string_value(), "qdot");
+  EXPECT_TRUE(at(d, "value").has_null_value());
+  // And back: what `armloop compare` reads.
+  const summary::RunSummary back = parse_summary(json, "runs/x/summary.json");
+  EXPECT_EQ(back.verdict().status(), "diverged");
+  EXPECT_EQ(back.verdict().problems_size(), 1);
+  EXPECT_EQ(back.verdict().divergence().step(), 58u);
+}
+
+TEST(RunSummary, ASummaryWrittenBeforeVerdictsStillReads) {
+  std::string json = KnownRun().json();
+  const auto from = json.find("\"verdict\": {");
+  const auto to = json.find("\"record_sha256\"");
+  ASSERT_NE(from, std::string::npos);
+  json.erase(from, to - from);
+  EXPECT_EQ(refusal(json), "(accepted)");
+  EXPECT_EQ(parse_summary(json, "old/summary.json").verdict().status(), "");
+}
+
 TEST(RunSummary, ComparisonTableOfTwoRuns) {
   const KnownRun a;
   KnownRun b;
@@ -424,10 +479,12 @@ TEST(RunSummary, ComparisonTableOfTwoRuns) {
   b.metrics.joints.resize(1);
   b.metrics.joints[0].rms_error = std::nan("");
   b.metrics.events.resize(1);
+  b.verdict.status = VerdictStatus::kDiverged;
   const std::string table = comparison_table({a.summary(), b.summary()});
   // As `armloop compare` printed it from the Struct (checked against the reference build).
   const std::string expected =
       "metric                                           known: a-scenario-name-longer\n"
+      "verdict                                              ok               diverged\n"
       "joint 1 rms_error                             7.463e-04                      -\n"
       "joint 1 max_abs_error_after_transient              1.250e-01              1.250e-01\n"
       "joint 1 final_abs_error                       1.000e-05              1.000e-05\n"
