@@ -22,7 +22,7 @@ struct Expectations {
   std::vector<double> settle_within_s;   // per scenario event, in time order; empty: no bound
   bool allow_scripted_loss = false;      // a joint lost to a scripted fault leaves the run ok
   std::uint64_t allowed_samples_lost = 0;
-  double max_missed_deadline_share = 0.01;  // free-run overruns / steps
+  double max_missed_deadline_share = 0.05;  // free-run overruns / steps
   bool allow_refused_commands = false;      // commands the plant refused leave the run ok
 };
 

@@ -4,8 +4,9 @@
 // Per step k: apply the events of step k; measure (Sensor); each controller i reads its own
 // joint's measured q_i(k), q̇_i(k), q_d,i(k), q_d,i(k+1) and returns u_i(k); clamp to the torque
 // limit; record; advance the plant one RK4 step. A state out of the divergence bounds
-// (plant_service/divergence.h) ends the run before its step: record.divergence names it. As an analysis-only diagnostic it also computes
-// the plant's true ∂q_i(k+1)/∂u_i(k) by a central difference on a copy of the plant.
+// (plant_service/divergence.h) ends the run before its step: record.divergence names it. As an
+// analysis-only diagnostic it also computes the plant's true ∂q_i(k+1)/∂u_i(k) by a central
+// difference on a copy of the plant.
 #pragma once
 
 #include <functional>

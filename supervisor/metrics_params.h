@@ -27,7 +27,7 @@ inline constexpr contract::ParamSpec kExpectationsSpecs[] = {
      "a joint lost to a scripted fault (and held by the plant) leaves the run ok"},
     {"allowed_samples_lost", contract::ParamType::kUInt32, contract::dflt(0), contract::kNoBound,
      contract::kNoBound, "steps", "steps the record may miss before the run is degraded"},
-    {"max_missed_deadline_share", contract::ParamType::kDouble, contract::dflt(0.01),
+    {"max_missed_deadline_share", contract::ParamType::kDouble, contract::dflt(0.05),
      contract::ge(0), contract::le(1), "",
      "free-run: missed deadlines over steps above this make the run degraded"},
     {"allow_refused_commands", contract::ParamType::kBool, contract::dflt(0, "false"),

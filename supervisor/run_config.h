@@ -14,9 +14,9 @@
 #include "controller_service/controller_config.h"
 #include "idl/scenario.pb.h"
 #include "plant_service/plant_config.h"
-#include "supervisor/expectations.h"
 #include "run_contract/run_basics.h"
 #include "run_contract/scenario_file.h"
+#include "supervisor/expectations.h"
 
 namespace armloop::supervisor {
 

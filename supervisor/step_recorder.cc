@@ -155,7 +155,10 @@ RunRecord StepRecorder::take_record(const contract::Reference& reference,
   rec.divergence = divergence_;
   rec.steps.reserve(steps);
   rec.controller = std::move(labels);
-  rec.events = std::move(events);
+  // The scenario's events that the run reached (a diverged run ends early), as in-process.
+  for (EventRow& e : events) {
+    if (e.step < steps) rec.events.push_back(std::move(e));
+  }
   for (const auto& [step, count] : guard_events_) rec.guard_events.push_back(count);
   if (run_stats_) {
     const msg::LoopStatistics& s = *run_stats_;

@@ -188,6 +188,8 @@ add_test(NAME distributed_missing_controller COMMAND ${distributed_test} missing
 add_test(NAME distributed_missing_controller_6_links
          COMMAND ${distributed_test} missing_controller 75 arm6-payload-fixed_pid 4)
 add_test(NAME distributed_two_domains COMMAND ${distributed_test} two_domains 72 73)
+# A diverging arm stops at once in every mode: exit 3, verdict diverged, joint and step named.
+add_test(NAME distributed_diverged COMMAND ${distributed_test} diverged 77)
 add_test(NAME distributed_sigint COMMAND ${distributed_test} sigint 74)
 add_test(NAME distributed_cli COMMAND ${distributed_test} cli)
 add_test(NAME distributed_monitor COMMAND ${distributed_test} monitor 76)
@@ -224,7 +226,7 @@ add_test(NAME tools_diff_sweep
 set_tests_properties(tools_diff_sweep PROPERTIES LABELS "tool" TIMEOUT 120)
 set_tests_properties(distributed_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 set_tests_properties(distributed_freerun distributed_missing_controller
-                     distributed_missing_controller_6_links distributed_two_domains
+                     distributed_missing_controller_6_links distributed_two_domains distributed_diverged
                      PROPERTIES LABELS "distributed" TIMEOUT 120)
 # It compares /dev/shm before and after: nothing else may run meanwhile.
 set_tests_properties(distributed_sigint PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)

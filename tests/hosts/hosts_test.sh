@@ -225,8 +225,14 @@ case $case_name in
     sleep 1
     host_link c1 up
     step_up=$(( $(date +%s%N) ))
-    bench_wait || fail "the free run did not survive 1 s without controller 1's link"
+    # An unscripted loss: the run goes on (and completes), its verdict degraded, exit 1.
+    rc=0
+    bench_wait || rc=$?
     j="$tmp/run/summary.json"
+    [[ $rc -eq 1 ]] || fail "the free run did not survive 1 s without controller 1's link (exit $rc)"
+    [[ $(summary "$j" "d['verdict']['status']") == degraded ]] || fail "verdict not degraded"
+    summary "$j" "[p for p in d['verdict']['problems'] if p.startswith('joint 1 lost')][0]" \
+      > /dev/null || fail "the verdict does not name joint 1's loss"
     [[ $(summary "$j" "d['complete']") == True ]] || fail "incomplete: $(summary "$j" "d['samples_lost']") lost"
     out=$("$py_" - "$j" "$(( (step_up - step_down) / 1000000 ))" << 'PY'
 import json, sys
@@ -389,7 +395,12 @@ PY
       --profile "$tmp/pki/controller-1/secure.xml" --count 200 --joint 1 --as-joint 2 \
       > "$tmp/inject-c1.json" 2> "$tmp/inject-c1.log" || fail "controller-1 injector failed"
     for pid in "${echo_pids[@]}"; do wait "$pid" || fail "a watcher failed (exit $?)"; done
-    bench_wait || fail "the secured run failed with intruders around"
+    # Controller 1's foreign commands are refused, and make the run degraded (exit 1).
+    rc=0
+    bench_wait || rc=$?
+    [[ $rc -eq 1 ]] || fail "the secured run with intruders around: exit $rc, expected 1 (degraded)"
+    [[ $(summary "$tmp/run/summary.json" "d['verdict']['status']") == degraded ]] \
+      || fail "verdict not degraded"
     same_record "$tmp/ref" "$tmp/run"
     rejected=$(summary "$tmp/run/summary.json" "sum(d['rejected'].values())")
     [[ $rejected -eq 200 ]] || fail "the plant refused $rejected of controller 1's 200 commands"

@@ -13,6 +13,10 @@
 #   cli                          --help, --version and bad flags or files of every binary
 #   monitor DOMAIN               armloop top --once and armloop echo against a running (lockstep)
 #                                bench
+#   diverged DOMAIN              a 6-link arm whose gains are too stiff (ω = 10): in-process and
+#                                lockstep stop at the same state out of bounds with the same record,
+#                                free-run stops too; every mode exits 3 with verdict diverged,
+#                                naming joint, step and value
 #   adversarial DOMAIN           10^4 bad commands from a separate participant during a lockstep
 #                                run: 0 applied (the record is the in-process one), 0 crashes,
 #                                each counted under its reason
@@ -35,6 +39,33 @@ same_record() {
 }
 
 case $case_name in
+  diverged)
+    domain=$1
+    # The shipped 6-link fixed PID, its triple pole at ω = 10 instead of 5: unstable at dt = 2 ms
+    # on this arm (docs/method.md, "Longer arms").
+    sed -e 's/omega_rad_s: 5/omega_rad_s: 10/' "$scen/arm6-payload-fixed_pid.textproto" \
+      > "$tmp/arm6-w10.textproto"
+    for mode in inprocess lockstep freerun; do
+      rc=0
+      "$armloop" run --mode $mode --domain "$domain" --no-sensitivity-probe "$tmp/arm6-w10.textproto" \
+        --out "$tmp/$mode" --no-figures > "$tmp/$mode.out" 2>&1 || rc=$?
+      [[ $rc == 3 ]] || fail "$mode: exit $rc, expected 3 (diverged)"
+      j="$tmp/$mode/summary.json"
+      [[ $(summary "$j" "d['verdict']['status']") == diverged ]] || fail "$mode: verdict"
+      [[ $(summary "$j" "d['verdict']['exit_code']") == 3 ]] || fail "$mode: exit_code"
+      step=$(summary "$j" "d['verdict']['divergence']['step']")
+      [[ $(summary "$j" "d['steps_recorded']") == "$step" ]] || fail "$mode: record not cut at $step"
+      problem=$(summary "$j" "d['verdict']['problems'][0]")
+      [[ $problem == "diverged: joint "*" at step $step: "*" (bound "* ]] || fail "$mode: '$problem'"
+      grep -q "verdict: diverged (exit 3)" "$tmp/$mode.out" || fail "$mode: no verdict printed"
+      log "$mode: exit 3, $problem"
+    done
+    # Lockstep stops where in-process does, with the same record.
+    [[ $(summary "$tmp/lockstep/summary.json" "d['verdict']['divergence']") == \
+       $(summary "$tmp/inprocess/summary.json" "d['verdict']['divergence']") ]] \
+      || fail "lockstep diverged elsewhere than in-process"
+    same_record "$tmp/inprocess" "$tmp/lockstep"
+    ;;
   identity)
     domain=$1
     shift
@@ -197,7 +228,14 @@ case $case_name in
     # every bad sample being refused and counted.
     "$injector" --domain "$domain" --count 10000 --joint 2 --rate-hz 4000 > "$tmp/sent.json" \
       || fail "injector failed"
-    wait "$launcher" || fail "the attacked run failed"
+    # The run completes; the bad commands make its verdict degraded (exit 1), named.
+    rc=0
+    wait "$launcher" || rc=$?
+    [[ $rc -eq 1 ]] || fail "the attacked run: exit $rc, expected 1 (degraded)"
+    [[ $(summary "$tmp/run/summary.json" "d['verdict']['status']") == degraded ]] \
+      || fail "the attacked run's verdict is not degraded"
+    [[ $(summary "$tmp/run/summary.json" "d['verdict']['problems'][0]") == "the plant refused "* ]] \
+      || fail "the verdict does not name the refused commands"
     # 0 applied: the record is the in-process one, byte for byte.
     same_record "$tmp/ref" "$tmp/run"
     "$py" - "$tmp/sent.json" "$tmp/run/summary.json" << 'PY' || fail "rejected counts do not match what was sent"

@@ -92,6 +92,9 @@ for i in range(kills):
     print('  script { t_s: %.3f joint: %d kill_controller { restart_after_s: 0.2 } }'
           % (t, rng.choice([1, 2])))
 print('}')
+# The kills are the point: allowed. A restart costs the plant's loop periods on 2 cores (the
+# restarted process and its discovery): up to 5 % of them may be missed.
+print('expect { allow_scripted_loss: true max_missed_deadline_share: 0.05 }')
 PY
       rc=0
       # UDP: over shared memory a process restarted after SIGKILL took 0.5-2.1 s to discover the
@@ -250,7 +253,7 @@ PY
     [[ $elapsed -le 20 ]] || fail "took $elapsed s to end"
     if [[ $case_name == plant_kill ]]; then
       # The supervisor's own verdict (the controllers say "the plant vanished" too).
-      grep -q "armloop-supervisor: run incomplete: plant vanished" "$tmp/run.out" \
+      grep -q "armloop-supervisor: verdict failed: plant vanished" "$tmp/run.out" \
         || fail "the supervisor did not report the plant vanished"
       steps=$(summary "$tmp/run/summary.json" "d['steps_recorded']")
       [[ $steps -gt 0 && $steps -lt 2400 ]] || fail "steps_recorded $steps"

@@ -1,7 +1,8 @@
-// Regression: the metrics of every shipped paper scenario, as measured when they were last
-// reviewed (docs/method.md has the full table). Runs are deterministic; the relative tolerance of
-// 1e-6 only absorbs floating-point differences between compilers and optimization levels. A
-// change that moves these numbers must update them here and in docs/method.md, and say why.
+// Regression: the metrics and the verdict of every shipped paper scenario, as measured when they
+// were last reviewed (docs/method.md has the full table). Runs are deterministic; the relative
+// tolerance of 1e-6 only absorbs floating-point differences between compilers and optimization
+// levels. A change that moves these numbers must update them here and in docs/method.md, and say
+// why.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/metrics.h"
 #include "supervisor/run_config.h"
+#include "supervisor/verdict.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -20,6 +22,9 @@ struct Expected {
   const char* scenario;
   std::vector<double> rms;                  // rms_error per joint [rad]
   std::vector<double> max_after_transient;  // max_abs_error_after_transient per joint [rad]
+  // In-process, against the scenario's own `expect`: every shipped scenario meets what it
+  // declares (the paper's claims where its controller meets them, else what it reaches).
+  VerdictStatus verdict = VerdictStatus::kOk;
 };
 
 const Expected kExpected[] = {
@@ -34,11 +39,13 @@ const Expected kExpected[] = {
       0.20670275367533683, 0.4502575083545974},
      {0.09385370356684652, 0.1386863760056697, 0.1794401802505195, 0.2634816615134672,
       0.45006552283618106, 1.2419538188754038}},
+    // Diverges (joint 3's rate beyond 200 rad/s at step 1256): the run stops there; issue 19.
     {"arm6-payload-normalized",
-     {0.050716674740783764, 0.11055220035803982, 0.2663109977776881, 0.2731256740672117,
-      0.6757401128505759, 0.8380982756989112},
-     {0.17426438053085014, 0.42213601392198263, 0.8843296638992455, 1.1034497239767542,
-      1.9557581051766204, 1.9390169486842097}},
+     {0.04421167323341744, 0.059991400215290785, 0.11264424680633571, 0.09506117767200897,
+      0.1870542799727141, 0.397361747366594},
+     {0.08234941089186987, 0.13256431156301113, 0.40169060737513673, 0.25430077680078256,
+      0.4039098401601903, 0.8610942474097458},
+     VerdictStatus::kDiverged},
     {"generalization-computed_torque",
      {4.9929480989538945e-05, 0.00011247802439970817},
      {9.5458555634087006e-05, 0.0002090811902443479}},
@@ -139,6 +146,8 @@ TEST_P(ShippedScenarioTest, MetricsMatchTheReviewedValues) {
         << "joint " << i + 1;
     EXPECT_TRUE(std::isfinite(m.joints[i].torque_total_variation));
   }
+  const Verdict v = judge_run(cfg, record, m, RunTiming{}, RunEnd{});
+  EXPECT_EQ(verdict_name(v.status), std::string(verdict_name(e.verdict))) << v.line();
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, ShippedScenarioTest, ::testing::ValuesIn(kExpected),

@@ -46,8 +46,12 @@ for s in payload-normalized payload-fixed_pid-w10; do
     sed -e "s/events { t_s: 2.0 payload { mass_kg: 8 } }/events { t_s: 1.5 payload { mass_kg: $m } }/" \
       "$scen/$s.textproto" > "$tmp/$s-$m.textproto"
     grep -q "t_s: 1.5 payload { mass_kg: $m }" "$tmp/$s-$m.textproto" || fail "could not make the single run"
+    # Another payload than the scenario's: its expectations may be missed (exit 1); the metrics
+    # are what is compared.
+    rc=0
     "$bin" run --mode inprocess --no-sensitivity-probe "$tmp/$s-$m.textproto" --out "$tmp/single-$s-$m" \
-      --no-figures > /dev/null
+      --no-figures > /dev/null || rc=$?
+    [[ $rc -le 1 ]] || fail "$s, $m kg: exit $rc"
     "$py" - "$tmp/sw/sweep.csv" "$tmp/single-$s-$m/summary.json" "$s" "$m" << 'PY' || fail "$s, $m kg: sweep != single run"
 import csv, json, sys
 rows = [r for r in csv.DictReader(open(sys.argv[1]))

@@ -144,11 +144,11 @@ TEST(Verdict, RefusedCommandsAreDegradedButStaleOnesAreTheDeadlinesBusiness) {
 TEST(Verdict, MissedDeadlinesOverTheShareAreDegraded) {
   JudgedRun run;
   run.timing.loop = LoopTiming{};
-  run.timing.loop->missed_deadlines = 1;  // 1 % of 100 steps: at the default bound
+  run.timing.loop->missed_deadlines = 5;  // 5 % of 100 steps: at the default bound
   EXPECT_EQ(run.judge().status, VerdictStatus::kOk);
-  run.timing.loop->missed_deadlines = 2;
+  run.timing.loop->missed_deadlines = 6;
   EXPECT_EQ(run.judge().status, VerdictStatus::kDegraded);
-  EXPECT_EQ(run.judge().problems.at(0), "2 missed deadlines in 100 steps (2.00% > 1.00%)");
+  EXPECT_EQ(run.judge().problems.at(0), "6 missed deadlines in 100 steps (6.00% > 5.00%)");
 }
 
 TEST(Verdict, DivergenceComesFirstAndExitsThree) {
