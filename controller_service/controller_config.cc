@@ -124,6 +124,7 @@ class JointResolver {
 
   ControllerSpec resolve(const pb::JointController& c) const {
     ControllerSpec spec;
+    spec.torque_limit = b_.torque_limit;
     switch (c.kind_case()) {
       case pb::JointController::kFixedPid:
         spec.kind = ControllerSpec::Kind::kFixedPid;
@@ -185,6 +186,7 @@ class JointResolver {
     spec.gains = k0;
     q.nominal_inertia = inertia;
     q.dt = b_.dt();
+    q.torque_limit = b_.torque_limit;
     q.seed = b_.seed * 1000003ULL + static_cast<std::uint64_t>(j_ + 1);
     // The learning constants the file sets replace the variant's preset.
     for (const auto& c : params::kNeuroConstants) {

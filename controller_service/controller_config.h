@@ -4,6 +4,7 @@
 // checkpoints it loads and saves. Each controller process resolves only its own joint.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct ControllerSpec {
   NeuroPidParams neuro;               // kNeuroPid
   double ct_omega = 20.0;             // kComputedTorque
   double ct_nominal_payload = 0.0;
+  // The scenario's |u| limit [N·m] (RunBasics::torque_limit): the PIDs stop integrating while
+  // their torque is beyond it (anti-windup, docs/method.md); none: no limit.
+  std::optional<double> torque_limit;
   std::string load_weights;   // taken from the scenario's folder; empty: none
   std::string save_weights;   // relative to the run directory (or absolute); empty: none
   std::string label() const;  // "neuro_pid/paper", "fixed_pid", "computed_torque"

@@ -10,7 +10,7 @@ std::unique_ptr<JointController> make_controller(const ControllerSpec& spec,
                                                  const plant::ArmParams& arm, int joint) {
   switch (spec.kind) {
     case ControllerSpec::Kind::kFixedPid:
-      return std::make_unique<FixedPid>(spec.gains);
+      return std::make_unique<FixedPid>(spec.gains, spec.torque_limit);
     case ControllerSpec::Kind::kNeuroPid:
       return std::make_unique<NeuroPid>(spec.neuro);
     case ControllerSpec::Kind::kComputedTorque:

@@ -6,7 +6,8 @@
 
 namespace armloop::controller {
 
-FixedPid::FixedPid(const PidGains& gains) : gains_(gains) {
+FixedPid::FixedPid(const PidGains& gains, std::optional<double> torque_limit)
+    : gains_(gains), torque_limit_(torque_limit) {
   if (!gains_.allFinite()) throw ConfigError("fixed_pid: gains must be finite");
 }
 
@@ -20,8 +21,15 @@ JointOutput FixedPid::step(const JointInput& in) {
     out.u = last_u_;
     return out;
   }
-  out.u = last_u_ = gains_.dot(pid_.advance(in.q - in.q_d));
+  pid_.advance(in.q - in.q_d);
+  out.u = last_u_ = pid_.saturate(gains_, torque_limit_);
   return out;
+}
+
+void FixedPid::align(const JointInput& in, double u_now) {
+  if (!std::isfinite(in.q) || !std::isfinite(in.q_d) || !std::isfinite(u_now)) return;
+  pid_.align(in.q - in.q_d, gains_, u_now);
+  last_u_ = u_now;
 }
 
 }  // namespace armloop::controller

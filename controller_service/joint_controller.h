@@ -60,6 +60,16 @@ class JointController {
   // taken between steps); restore_state takes the same layout back, and returns false (changing
   // nothing) if the size does not match or a value is not finite. A stateless controller has 0.
   virtual std::size_t state_size() const { return 0; }
+  // Bumpless transfer after a resume (docs/faults.md, "Restart and resume"): the checkpoint is of
+  // an earlier step, the plant is further on. Starts the controller's memory — PID error sum and
+  // previous error, delay lines, the model's pending prediction — afresh at `in` (the plant's
+  // state now), keeps what it learned (weights, gains), and sets the error sum so that its next
+  // step at `in` gives `u_now` (the torque the plant applies now). Not on the per-step path.
+  // A controller without memory does nothing.
+  virtual void align(const JointInput& in, double u_now) {
+    (void)in;
+    (void)u_now;
+  }
   virtual void save_state(double* out) const { (void)out; }
   virtual bool restore_state(const double* in, std::size_t size) {
     (void)in;

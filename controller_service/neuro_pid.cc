@@ -141,6 +141,28 @@ void NeuroPid::adapt_gains(double e_u_star, const PidLaw::Regressor& h) {
   }
 }
 
+void NeuroPid::align(const JointInput& in, double u_now) {
+  if (!finite(in.q) || !finite(in.q_d) || !finite(u_now)) return;
+  // The memory a run starts with (delay lines, sliding surfaces, no pending prediction); the
+  // learned weights and gains stay.
+  const NeuroPid fresh(params_);
+  history_ = fresh.history_;
+  surface_m_ = fresh.surface_m_;
+  surface_h_ = fresh.surface_h_;
+  surface_c_ = fresh.surface_c_;
+  a_phi_ = fresh.a_phi_;
+  a_psi_ = fresh.a_psi_;
+  f_phi_ = fresh.f_phi_;
+  f_psi_ = fresh.f_psi_;
+  q_hat_prev_ = fresh.q_hat_prev_;
+  has_prediction_ = false;
+  adapting_ = false;
+  last_u_ = u_now;
+  // The gains the next step uses (step 3 below, adapting_ now false).
+  const bool use_initial = params_.takeover == Takeover::kFixedGains;
+  pid_.align(in.q - in.q_d, use_initial ? params_.initial_gains : learned_.gains, u_now);
+}
+
 JointOutput NeuroPid::step(const JointInput& in) {
   JointOutput out;
   if (!finite(in.q) || !finite(in.qdot) || !finite(in.q_d) || !finite(in.q_d_next)) {
@@ -159,7 +181,7 @@ JointOutput NeuroPid::step(const JointInput& in) {
   const PidLaw::Regressor& h = pid_.advance(error);
   const bool use_initial = params_.takeover == Takeover::kFixedGains && !adapting_;
   const PidGains& gains = use_initial ? params_.initial_gains : learned_.gains;
-  double u = gains.dot(h);
+  double u = pid_.saturate(gains, params_.torque_limit);  // h loses its integration if saturated
   if (!finite(u)) {
     ++guard_events_;
     u = params_.initial_gains.dot(h);

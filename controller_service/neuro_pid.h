@@ -50,6 +50,7 @@ class NeuroPid final : public StatefulController<NeuroPid> {
   JointOutput step(const JointInput& in) override;
   std::string name() const override { return "neuro_pid/" + params_.variant; }
   std::uint64_t guard_events() const override { return guard_events_; }
+  void align(const JointInput& in, double u_now) override;
 
   const NeuroPidParams& params() const { return params_; }
   const Learned& learned() const { return learned_; }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "controller_service/pid_gains.h"
@@ -43,6 +44,9 @@ struct NeuroPidParams {
   PidGains initial_gains = PidGains::Zero();  // K0: eq. 3's gains at k = 0 (fixed_pid's gains)
   double nominal_inertia = 10.0;  // J [kg·m²]: scales of the normalized variant, kNominal
   double dt = 0.002;              // [s]
+  // |u| limit [N·m] (the scenario's torque_limit): no integration while u is beyond it and the
+  // error pushes further (anti-windup; the paper has no limit). None: no limit.
+  std::optional<double> torque_limit;
 
   // Section V's constants.
   double lambda_m = 1.0;           // λ_m, eq. 13

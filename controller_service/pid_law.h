@@ -7,6 +7,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <optional>
 
 #include "controller_service/pid_gains.h"
 
@@ -28,9 +30,32 @@ class PidLaw {
     previous_error_ = error;
     return h_;
   }
+  // u = gains·h of the step just advanced, with conditional integration (anti-windup): when |u|
+  // is beyond `limit` and this step's integration pushed it further out, the step's error is
+  // taken out of the sum again (h and u with it). The plant clamps |u| to the limit anyway; the
+  // sum must not grow meanwhile, or the joint overshoots by as much once the error turns
+  // (docs/faults.md: after a long outage the arm spun, 6.4 rad). No limit: u = gains·h.
+  double saturate(const PidGains& gains, const std::optional<double>& limit) {
+    const double u = gains.dot(h_);
+    if (!limit || !(std::abs(u) > *limit)) return u;
+    const double integral = gains[1] * h_[0];  // this step's integration's share of u
+    if ((u > 0) != (integral > 0) || integral == 0.0) return u;
+    sum_ -= h_[0];
+    h_[1] = sum_;
+    return gains.dot(h_);
+  }
   const Regressor& regressor() const { return h_; }
   double error_sum() const { return sum_; }
   double previous_error() const { return previous_error_; }
+  // Bumpless transfer: the next advance(error) gives a regressor whose u = gains·h equals
+  // `u_target` — no derivative kick (previous error = error) and the error sum set to match
+  // (left at 0 if the integral gain is 0 or the result is not finite).
+  void align(double error, const PidGains& gains, double u_target) {
+    started_ = true;
+    previous_error_ = error;
+    const double sum_after = (u_target - gains[0] * error) / gains[1];
+    sum_ = (gains[1] != 0.0 && std::isfinite(sum_after) ? sum_after : 0.0) - error;
+  }
   // Restores a saved state (checkpoint resume).
   void restore(double error_sum, double previous_error) {
     sum_ = error_sum;

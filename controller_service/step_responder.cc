@@ -34,7 +34,12 @@ const msg::JointCommand& StepResponder::answer(const msg::JointState& state) {
   arm_.q[i_] = state.q();
   arm_.qdot[i_] = state.qdot();
   sample_reference(run_, k, arm_, q_d_next_);
-  const JointOutput out = controller_.step(joint_input(k, i_, arm_, q_d_next_));
+  const JointInput in = joint_input(k, i_, arm_, q_d_next_);
+  if (align_next_) {
+    controller_.align(in, state.torque_applied());
+    align_next_ = false;
+  }
+  const JointOutput out = controller_.step(in);
   command_.step(static_cast<std::uint32_t>(k));
   // Limited here as the in-process runner limits it: the plant refuses what exceeds the limit.
   command_.torque(run_.applied_torque(out.u));

@@ -40,7 +40,13 @@ class StepResponder {
   const msg::JointCommand& answer(const msg::JointState& state);
 
   // Resumed from a checkpoint taken after `steps` steps: the states before are answered already.
-  void resume_at(std::uint64_t steps) { steps_ = steps; }
+  // The next state answered is the plant's now: the controller is aligned on it first
+  // (JointController::align, bumpless: its first torque is the one the plant applies, the
+  // fallback's), so that it starts from the arm's state, not the checkpoint's.
+  void resume_at(std::uint64_t steps) {
+    steps_ = steps;
+    align_next_ = true;
+  }
   // The steps answered so far, i.e. the next step to answer.
   std::uint64_t steps() const { return steps_; }
 
@@ -54,6 +60,7 @@ class StepResponder {
   JointVector q_d_next_;
   msg::JointCommand command_;
   std::uint64_t steps_ = 0;
+  bool align_next_ = false;  // resumed: align the controller on the next state answered
 };
 
 }  // namespace armloop::controller

@@ -54,6 +54,7 @@ void PlantLoop::fill_joint_state(int i, std::uint64_t k, msg::JointState& out) c
   out.step(static_cast<std::uint32_t>(k));
   out.q(q_meas_[i]);
   out.qdot(qdot_meas_[i]);
+  out.torque_applied(k == 0 ? 0.0 : tau_[i]);
 }
 
 void PlantLoop::fill_state(std::uint64_t k, msg::PlantState& out) const {

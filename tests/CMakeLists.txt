@@ -204,10 +204,14 @@ add_test(NAME faults_kill_freerun COMMAND ${faults_test} kill_freerun 87 42 4 5)
 add_test(NAME faults_kill_freerun_100hz COMMAND ${faults_test} kill_freerun 96 7 2 3 0.01)
 add_test(NAME faults_kill_lockstep COMMAND ${faults_test} kill_lockstep 88)
 add_test(NAME faults_drop_window COMMAND ${faults_test} drop_window 89)
+# The README's fault demo with the restart after 0.1-2 s, quiet and beside two busy loops.
+add_test(NAME faults_restart_delays COMMAND ${faults_test} restart_delays 94 0)
+add_test(NAME faults_restart_delays_loaded COMMAND ${faults_test} restart_delays 95 1)
 add_test(NAME faults_plant_kill COMMAND ${faults_test} plant_kill 90)
 add_test(NAME faults_supervisor_kill COMMAND ${faults_test} supervisor_kill 91)
 add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
-set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window faults_plant_kill
+set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window
+                     faults_restart_delays faults_restart_delays_loaded faults_plant_kill
                      faults_supervisor_kill faults_plant_restart
                      PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the

@@ -19,6 +19,24 @@ JointInput input(double q, double q_d) {
   return in;
 }
 
+TEST(FixedPidTest, AlignedAfterAResumeItsFirstTorqueIsThePlantsNow) {
+  const PidGains k = triple_pole_gains(10.0, 20.0, 0.002);
+  FixedPid pid(k);
+  for (int i = 0; i < 50; ++i) pid.step(input(0.3 + 0.001 * i, 0.3));  // memory of another state
+  pid.align(input(-0.5, 0.3), 37.5);
+  EXPECT_NEAR(pid.step(input(-0.5, 0.3)).u, 37.5, 1e-9);
+  EXPECT_NEAR(pid.step(input(-0.5, 0.3)).u, 37.5 + k[1] * -0.8, 1e-9);  // then eq. 3 again
+}
+
+TEST(FixedPidTest, AtItsTorqueLimitItStopsIntegrating) {
+  const PidGains k = triple_pole_gains(10.0, 20.0, 0.002);
+  FixedPid limited(k, 400.0);
+  for (int i = 0; i < 100; ++i) limited.step(input(0.5, 0.3));  // |u| ≈ 2400 + the sum's
+  // The sum held at its first step's: u = K1 ε + K2 ε (the first step integrates nothing more
+  // once out), far less than the unlimited PID's K2 · 100 ε.
+  EXPECT_NEAR(limited.step(input(0.5, 0.3)).u, k[0] * 0.2, 1e-6);
+}
+
 TEST(FixedPidTest, OutputIsGainsDotRegressor) {
   const PidGains k = triple_pole_gains(10.0, 20.0, 0.002);  // (-12000, -160, -300000)
   FixedPid pid(k);

@@ -42,5 +42,47 @@ TEST(PidLawTest, RestoreResumesFromASavedState) {
   EXPECT_EQ(pid.advance(0.75), PidLaw::Regressor(0.75, 2.75, 0.25));
 }
 
+TEST(PidLawTest, AlignMakesTheNextTorqueTheGivenOneWithoutADerivativeKick) {
+  PidLaw pid;
+  pid.restore(/*error_sum=*/40.0, /*previous_error=*/-0.2);  // a stale checkpoint's memory
+  const PidGains k(-12000.0, -160.0, -300000.0);
+  pid.align(0.3, k, /*u_target=*/55.0);
+  const PidLaw::Regressor& h = pid.advance(0.3);
+  EXPECT_EQ(h[2], 0.0);  // no derivative kick
+  EXPECT_NEAR(k.dot(h), 55.0, 1e-9);
+}
+
+TEST(PidLawTest, AlignWithoutAnIntegralGainLeavesTheSumAtZero) {
+  PidLaw pid;
+  pid.align(0.3, PidGains(-10.0, 0.0, -1.0), 55.0);
+  EXPECT_EQ(pid.advance(0.3), PidLaw::Regressor(0.3, 0.0, 0.0));
+}
+
+TEST(PidLawTest, SaturateStopsIntegratingWhileTheTorqueIsBeyondTheLimitAndPushedOut) {
+  const PidGains k(-100.0, -10.0, 0.0);
+  PidLaw pid;
+  pid.advance(1.0);  // u = -100 - 10 = -110, beyond 50, the integration pushing it out
+  EXPECT_DOUBLE_EQ(pid.saturate(k, 50.0), -100.0);
+  EXPECT_EQ(pid.error_sum(), 0.0);
+  EXPECT_EQ(pid.regressor(), PidLaw::Regressor(1.0, 0.0, 0.0));
+  pid.advance(1.0);
+  EXPECT_DOUBLE_EQ(pid.saturate(k, 50.0), -100.0);  // still out: still no integration
+  pid.advance(-0.2);                                // u = 20 + 2 = 22: within the limit, integrated
+  EXPECT_DOUBLE_EQ(pid.saturate(k, 50.0), -100.0 * -0.2 - 10.0 * -0.2 + 0.0);
+  EXPECT_DOUBLE_EQ(pid.error_sum(), -0.2);
+}
+
+TEST(PidLawTest, SaturateKeepsAnIntegrationThatPullsBackTowardsTheLimit) {
+  const PidGains k(-100.0, -10.0, 0.0);
+  PidLaw pid;
+  pid.restore(/*error_sum=*/-20.0, /*previous_error=*/0.0);  // integral share +200
+  pid.advance(0.5);  // u = -50 + 195 = 145 beyond 50; this step's integration (-5) pulls back
+  EXPECT_DOUBLE_EQ(pid.saturate(k, 50.0), -50.0 - 10.0 * -19.5);
+  EXPECT_DOUBLE_EQ(pid.error_sum(), -19.5);
+  PidLaw unlimited;
+  unlimited.advance(1.0);
+  EXPECT_DOUBLE_EQ(unlimited.saturate(k, std::nullopt), -110.0);  // no limit: eq. 3 as is
+}
+
 }  // namespace
 }  // namespace armloop::controller

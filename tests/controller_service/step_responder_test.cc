@@ -178,6 +178,22 @@ TEST(StepResponderTest, WantsOnlyThisRunsAndJointsStatesNotAnsweredYet) {
   EXPECT_EQ(responder.steps(), 501u);
 }
 
+TEST(StepResponderTest, AResumedControllerStartsFromThePlantsTorqueNotTheCheckpoints) {
+  for (const char* kind : {"fixed_pid {}", "neuro_pid { variant: \"normalized\" }",
+                           "neuro_pid { variant: \"paper\" }"}) {
+    Joint j(scenario(kind), 1);
+    StepResponder responder(j.basics, 1, kRun, kProcess, *j.controller);
+    for (std::uint64_t k = 0; k < 200; ++k) responder.answer(state(k, 1));
+    responder.resume_at(200);  // the checkpoint of step 200; the plant is at step 900
+    msg::JointState now = state(900, 1);
+    now.q(now.q() + 0.4);        // the arm fell while the joint was lost
+    now.torque_applied(-35.25);  // the fallback's torque
+    EXPECT_NEAR(responder.answer(now).torque(), -35.25, 1e-6) << kind;
+    // Then its own law again, from there: the next answer moves on the error it sees.
+    EXPECT_NE(responder.answer(state(901, 1)).torque(), -35.25) << kind;
+  }
+}
+
 TEST(StepResponderTest, ACentralizedControllerTakesTheWholeArmFromThePlantStateOfItsStep) {
   Joint j(scenario("computed_torque { omega_rad_s: 15 }"), 2);
   ASSERT_TRUE(j.spec.centralized());

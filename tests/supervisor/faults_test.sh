@@ -10,6 +10,12 @@
 #                 ThreadSanitizer builds, whose DDS is too slow for 3 periods of 2 ms
 #   kill_lockstep DOMAIN   a 20 s lockstep run with controller 1 killed: lost after the lockstep
 #                 timeout, held, back (resumed) after its restart, the run completes
+#   restart_delays DOMAIN LOAD  the README's fault demo (fault-kill-restart, free-run, UDP) with the
+#                 restart after 0.1, 0.5, 1 and 2 s, LOAD 0 on a quiet machine, 1 beside two
+#                 busy loops at nice 19 (bounded by the case): the arm is never lost — after the hand-over the
+#                 error never exceeds 1.3 times its value at the hand-over + 0.01 rad and is back
+#                 in the 0.01 rad band within 1 s; the verdict is never diverged, and anything else
+#                 it says is a loss it names
 #   drop_window DOMAIN     joint 2's commands dropped for 0.2 s in a free run: lost, held, back
 #   plant_kill DOMAIN      SIGKILL of the plant mid-run: nobody hangs, the supervisor keeps what it
 #                 recorded and says the plant vanished
@@ -198,6 +204,61 @@ print("faults[kill_lockstep]: killed at step %d, lost at step %d, held at %.2f N
       "%d (torque step %.3f N·m), live at %d"
       % (seen, f["lost_step"], held[0], back, f["handover_jump_nm"], f["live_step"]))
 PY
+    ;;
+  restart_delays)
+    domain=$1
+    load=$2
+    if [[ $load == 1 ]]; then
+      # A background job on every core: two busy loops at nice 19 (load average 2 beside the
+      # bench), for at most the case's length, killed by PID at the end. (At nice 0 they halve
+      # every process of the bench: a 500 Hz free run then misses a quarter of its periods, which
+      # the verdict reports as degraded, but which no fallback makes a controlled run.)
+      for _ in 1 2; do
+        nice -n 19 bash -c 'while (( SECONDS < 120 )); do :; done' &  # bounded by itself
+        started+=("$!")
+      done
+    fi
+    for delay in 0.1 0.5 1.0 2.0; do
+      sed -e "s/restart_after_s: 0.3/restart_after_s: $delay/" \
+        "$scen/fault-kill-restart.textproto" > "$tmp/delay-$delay.textproto"
+      grep -q "restart_after_s: $delay" "$tmp/delay-$delay.textproto" || fail "no restart delay"
+      rc=0
+      "$armloop" run --mode freerun --profile udp --domain "$domain" "$tmp/delay-$delay.textproto" \
+        --out "$tmp/run-$delay" --no-figures > "$tmp/run-$delay.out" 2>&1 || rc=$?
+      [[ $rc -le 1 ]] || fail "restart after $delay s: exit $rc"
+      out=$("$py" - "$tmp/run-$delay" "$rc" 2>&1 << 'PY'
+import csv, json, sys
+d, rc = sys.argv[1], int(sys.argv[2])
+s = json.load(open(d + "/summary.json"))
+v = s["verdict"]
+if v["status"] == "diverged" or v["exit_code"] != rc:
+    sys.exit("verdict %s (exit %d), the run exited %d: %s" % (v["status"], v["exit_code"], rc,
+                                                               v["problems"]))
+# Whatever else the verdict says: a loss it names (the load's late commands), or lost deadlines.
+for p in v["problems"]:
+    if " without a scripted fault" not in p and "missed deadlines" not in p:
+        sys.exit("verdict %s: %s" % (v["status"], p))
+rows = list(csv.DictReader(open(d + "/record.csv")))
+kill = [f for f in s["faults"] if f["joint"] == 1 and f["scripted"]]
+if not kill or kill[0]["handover_step"] is None:
+    sys.exit("joint 1 not handed back: %s" % s["faults"])
+h = kill[0]["handover_step"]
+e = [float(r["q1"]) - float(r["qd1"]) for r in rows]
+at, worst = abs(e[h]), max(abs(x) for x in e[h:])
+# The ramp hands the joint from the fallback's torque to a PID facing the error the outage left:
+# it overshoots by about a fifth of that error (measured 0-21 %), never more than 30 % + 10 mrad.
+if worst > 1.3 * at + 0.01:
+    sys.exit("max error after the hand-over %.4f rad, %.4f at it" % (worst, at))
+back = next((k for k in range(h, len(e)) if all(abs(x) <= 0.01 for x in e[k:k + 250])), None)
+if back is None or (back - h) * 0.002 > 1.0:
+    sys.exit("not back in the 0.01 rad band within 1 s of the hand-over (step %d): %s" % (h, back))
+print("out %.2f s, error at the hand-over %.4f rad, max after %.4f, back in the band %.2f s "
+      "later; verdict %s" % (0.002 * (h - kill[0]["lost_step"]), at, worst, 0.002 * (back - h),
+                             v["status"]))
+PY
+      ) || fail "restart after $delay s: $out"
+      log "load $load, restart after $delay s: $out"
+    done
     ;;
   drop_window)
     domain=$1
