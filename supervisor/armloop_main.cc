@@ -49,6 +49,12 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
     return cli::kExitUsage;
   }
   if (out_dir.empty()) out_dir = "runs/" + cfg.name;
+  try {
+    supervisor::check_run_dir(out_dir);
+  } catch (const InputError& e) {
+    std::cerr << "armloop run: --out: " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
 
   supervisor::ControllerSet controllers;
   try {
@@ -240,6 +246,14 @@ int main(int argc, char** argv) {
   if (*diff) return diff_command(diff_a, diff_b);
   if (*sweep) return supervisor::sweep_command(sweep_spec, sweep_out, sweep_workers);
   if (*run && mode != "inprocess") {
+    if (!out.empty()) {  // before any process starts (the default, runs/<name>: the supervisor's)
+      try {
+        supervisor::check_run_dir(out);
+      } catch (const InputError& e) {
+        std::cerr << "armloop run: --out: " << e.what() << "\n";
+        return cli::kExitUsage;
+      }
+    }
     install_stop_handlers();
     supervisor::LaunchOptions o;
     o.scenario_path = scenario;

@@ -140,6 +140,21 @@ std::string record_csv_header(int joint_count) {
   return h + ",payload_kg";
 }
 
+void check_run_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the run directory: " + ec.message());
+  if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir + ": not a directory");
+  const std::string probe = dir + "/.armloop-write-probe";
+  {
+    std::ofstream out(probe);
+    out << "probe\n";
+    out.flush();
+    if (!out) throw InputError(dir + ": the run directory is not writable");
+  }
+  std::filesystem::remove(probe, ec);
+}
+
 std::string sha256_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read");

@@ -294,6 +294,7 @@ int run_supervisor_node(const SupervisorOptions& o) {
     cfg = parse_scenario(text, o.scenario_path, o.seed);
     weights = controller::read_checkpoints(cfg.controllers, o.scenario_path);
     if (cfg.joint_count() > 31) throw ConfigError(o.scenario_path + ": at most 31 joints");
+    check_run_dir(o.out_dir.empty() ? "runs/" + cfg.name : o.out_dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop-supervisor: %s\n", e.what());
     return 2;

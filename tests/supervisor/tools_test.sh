@@ -68,4 +68,16 @@ printf 'name: "bad"\nscenario: []\n' > "$tmp/bad.textproto"
 rc=0
 "$bin" sweep "$tmp/bad.textproto" > /dev/null 2> "$tmp/err.txt" || rc=$?
 [[ $rc -eq 2 ]] || fail "bad sweep file: exit $rc"
-echo "tools: diff and sweep checks passed"
+# --- verdicts in diff, and an unwritable --out refused before the run ---------------------------
+grep -q "^verdict .* ok .* ok" "$tmp/diff.txt" || fail "diff shows no verdicts: $(grep verdict "$tmp/diff.txt")"
+for mode in inprocess lockstep; do
+  rc=0
+  start=$SECONDS
+  "$bin" run --mode $mode "$scen/payload.textproto" --out /dev/null/run --no-figures \
+    > /dev/null 2> "$tmp/err.txt" || rc=$?
+  [[ $rc -eq 2 ]] || fail "$mode, --out under a file: exit $rc, expected 2"
+  grep -q "^armloop run: --out: /dev/null/run: cannot create the run directory" "$tmp/err.txt" \
+    || fail "$mode, --out: $(cat "$tmp/err.txt")"
+  (( SECONDS - start <= 2 )) || fail "$mode: refused only after $((SECONDS - start)) s"
+done
+echo "tools: diff, sweep and --out checks passed"
