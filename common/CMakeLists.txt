@@ -10,6 +10,9 @@ target_compile_features(common INTERFACE cxx_std_17)
 install(TARGETS common EXPORT armloopTargets)
 install(FILES joint_vector.h errors.h percentile.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
 
+# Input files read whole (scenarios, weight checkpoints, profiles): regular files, bounded size.
+armloop_library(input_file SOURCES input_file.cc HEADERS input_file.h PUBLIC_DEPS common)
+
 armloop_library(cli SOURCES cli.cc stop_signal.cc HEADERS cli.h stop_signal.h
                 PUBLIC_DEPS CLI11::CLI11 common PRIVATE_DEPS spdlog::spdlog)
 
@@ -19,7 +22,7 @@ armloop_library(dds_runtime
   SOURCES dds_participant.cc dds_topics.cc dds_status.cc
   HEADERS dds_participant.h dds_topics.h dds_status.h loop_listener.h
   PUBLIC_DEPS armloop::dds_types common cli
-  PRIVATE_DEPS spdlog::spdlog)
+  PRIVATE_DEPS input_file spdlog::spdlog)
 target_compile_definitions(dds_runtime PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")

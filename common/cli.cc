@@ -6,6 +6,7 @@
 #include <sched.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <iostream>
@@ -61,6 +62,23 @@ void add_dds_flags(CLI::App& app, int& domain, std::string& profile) {
   app.add_option("--profile", profile,
                  "Transport profile: default, udp, discovery-server, or an XML file")
       ->capture_default_str();
+}
+
+void add_seed_flag(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& help) {
+  app.add_option("--seed", seed, help)
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            const std::string max = "18446744073709551615";  // 2^64 - 1
+            const bool digits =
+                !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+            const std::string bare =
+                digits ? text.substr(std::min(text.find_first_not_of('0'), text.size() - 1)) : text;
+            if (!digits || bare.size() > max.size() || (bare.size() == max.size() && bare > max)) {
+              return "must be an integer in 0.." + max + ", got '" + text + "'";
+            }
+            return "";
+          },
+          "UINT64"));
 }
 
 void add_realtime_flags(CLI::App& app, RealtimeOptions& rt) {

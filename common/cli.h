@@ -6,7 +6,9 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace armloop::cli {
@@ -27,6 +29,10 @@ void apply_log_level(const std::string& level);
 
 // The flags every DDS service shares: --domain (0..232) and --profile.
 void add_dds_flags(CLI::App& app, int& domain, std::string& profile);
+
+// --seed: a scenario seed, 0..2^64-1 in decimal digits only. CLI11 reads an unsigned option with
+// strtoull, which takes "-1" as 2^64-1 and "1e3" as 1: both are refused here (exit 2).
+void add_seed_flag(CLI::App& app, std::optional<std::uint64_t>& seed, const std::string& help);
 
 // A service's timeout flag, positive, in whole seconds (`--ready-timeout-s`) or milliseconds
 // (`--soft-timeout-ms`), written into `timeout`; its current value is the default shown.

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "idl/armloopTypeObject.h"
 
 namespace armloop::dds {
@@ -34,7 +35,7 @@ void load_profiles_once(const std::string& file) {
   }
   if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
       ReturnCode_t::RETCODE_OK) {
-    throw ConfigError(file + ": not a valid Fast DDS XML profile file");
+    throw ConfigError("--profile " + file + ": not a valid Fast DDS XML profile file");
   }
   loaded.push_back(file);
 }
@@ -67,6 +68,12 @@ std::int32_t subscription_matches(fdds::DataReader* reader) {
 std::string profile_file(const std::string& profile) {
   if (profile.find('/') != std::string::npos || fs::path(profile).extension() == ".xml") {
     if (!fs::exists(profile)) throw ConfigError("--profile " + profile + ": no such file");
+    // Fast DDS reads the file whole, and blocks on a FIFO: a regular file of bounded size only.
+    try {
+      check_input_file(profile, kMaxProfileBytes, "DDS profile");
+    } catch (const InputError& e) {
+      throw ConfigError("--profile " + std::string(e.what()));
+    }
     return profile;
   }
   std::string known;
@@ -85,18 +92,25 @@ std::string profile_file(const std::string& profile) {
                     "; or give the path of an XML file)");
 }
 
+fdds::DomainParticipantQos load_profile(const std::string& profile) {
+  const std::string file = profile_file(profile);
+  load_profiles_once(file);
+  fdds::DomainParticipantQos qos;
+  if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+          "armloop", qos) != ReturnCode_t::RETCODE_OK) {
+    throw ConfigError("--profile " + file + ": has no participant profile named 'armloop'");
+  }
+  return qos;
+}
+
 Participant::Participant(int domain_id, const std::string& profile, const std::string& name)
     : domain_id_(domain_id) {
   if (domain_id < 0 || domain_id > 232) {
     throw ConfigError("--domain " + std::to_string(domain_id) + ": must be within 0..232");
   }
-  load_profiles_once(profile_file(profile));
+  fdds::DomainParticipantQos qos = load_profile(profile);
   registerarmloopTypes();  // TypeObjects: generic DDS tools can introspect the types (idempotent)
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile("armloop", qos) != ReturnCode_t::RETCODE_OK) {
-    throw ConfigError(profile_file(profile) + ": has no participant profile named 'armloop'");
-  }
   qos.name(name);
   participant_ = factory->create_participant(domain_id, qos);
   if (participant_ == nullptr) {

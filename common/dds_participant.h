@@ -27,6 +27,13 @@ namespace fdds = eprosima::fastdds::dds;
 // The XML file of a profile name ("default", "udp", "discovery-server") or a path to an XML file.
 // Throws ConfigError naming the profiles there are.
 std::string profile_file(const std::string& profile);
+// The largest XML profile file read (the shipped ones are under 5 KiB).
+inline constexpr std::size_t kMaxProfileBytes = std::size_t{1} << 20;
+// Loads the profile's XML (once per process) and returns its "armloop" participant QoS: what a
+// Participant is made with, and what the launcher checks before it starts any process. Throws
+// ConfigError "--profile FILE: reason" (not a regular file, too large, bad XML, no 'armloop'
+// participant profile).
+fdds::DomainParticipantQos load_profile(const std::string& profile);
 
 // Fast DDS's duration type from a std::chrono one.
 eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d);

@@ -17,7 +17,8 @@ armloop_library(controller_config
           joint_inputs.cc step_responder.cc checkpoint_keeper.cc command_faults.cc plant_watch.cc
   HEADERS controller_config.h controller_factory.h controller_setup.h weights_io.h joint_inputs.h
           step_responder.h checkpoint_keeper.h command_faults.h plant_watch.h
-  PUBLIC_DEPS controller_core armloop::run_contract armloop::proto_types armloop::dds_types)
+  PUBLIC_DEPS controller_core armloop::run_contract armloop::proto_types armloop::dds_types
+  PRIVATE_DEPS armloop::input_file)
 
 # One joint's controller as a DDS participant (thin adapter over controller_core).
 armloop_library(controller_node

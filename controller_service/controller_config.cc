@@ -210,6 +210,9 @@ class JointResolver {
       return path;
     };
     spec.load_weights = r_.path_of(per_joint_path(rd.get<std::string>(kLoadWeights).value_or("")));
+    if (!spec.load_weights.empty()) {
+      spec.load_weights_at = r_.at(np, kLoadWeights.field, -1, np_path + ".load_weights");
+    }
     // Relative to the run directory.
     spec.save_weights = per_joint_path(rd.get<std::string>(kSaveWeights).value_or(""));
   }

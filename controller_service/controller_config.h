@@ -21,9 +21,10 @@ struct ControllerSpec {
   NeuroPidParams neuro;               // kNeuroPid
   double ct_omega = 20.0;             // kComputedTorque
   double ct_nominal_payload = 0.0;
-  std::string load_weights;   // taken from the scenario's folder; empty: none
-  std::string save_weights;   // relative to the run directory (or absolute); empty: none
-  std::string label() const;  // "neuro_pid/paper", "fixed_pid", "computed_torque"
+  std::string load_weights;     // taken from the scenario's folder; empty: none
+  std::string load_weights_at;  // "scenario:line: controller[i].neuro_pid.load_weights": messages
+  std::string save_weights;     // relative to the run directory (or absolute); empty: none
+  std::string label() const;    // "neuro_pid/paper", "fixed_pid", "computed_torque"
   // Reads the whole arm's state (PlantState), not only its joint's.
   bool centralized() const { return kind == Kind::kComputedTorque; }
 };

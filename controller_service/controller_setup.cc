@@ -18,11 +18,16 @@ std::unique_ptr<JointController> build_controller(const contract::RunBasics& bas
   if (!spec.load_weights.empty()) {
     auto* pid = dynamic_cast<NeuroPid*>(c.get());
     if (pid == nullptr) {
-      throw ConfigError("joint " + std::to_string(joint + 1) +
+      throw ConfigError(spec.load_weights_at + ": joint " + std::to_string(joint + 1) +
                         ": load_weights is only meaningful for neuro_pid");
     }
-    pid->restore(weights_text ? parse_weights(*weights_text, spec.load_weights, *pid)
-                              : load_weights(spec.load_weights, *pid));
+    try {
+      pid->restore(weights_text ? parse_weights(*weights_text, spec.load_weights, *pid)
+                                : load_weights(spec.load_weights, *pid));
+    } catch (const InputError& e) {
+      // The scenario's line that names the file, then the file's own place and reason.
+      throw ConfigError(spec.load_weights_at + ": " + e.what());
+    }
   }
   return c;
 }
@@ -36,15 +41,23 @@ ControllerSet build_controllers(const contract::RunBasics& basics,
   return set;
 }
 
-std::vector<std::string> read_checkpoints(const std::vector<ControllerSpec>& specs,
-                                          const std::string& scenario_path) {
+std::vector<std::string> read_checkpoints(const contract::RunBasics& basics,
+                                          const std::vector<ControllerSpec>& specs) {
   std::vector<std::string> texts;
-  for (const auto& spec : specs) {
-    try {
-      texts.push_back(spec.load_weights.empty() ? "" : read_weights_text(spec.load_weights));
-    } catch (const InputError& e) {
-      throw ConfigError(scenario_path + ": load_weights: " + e.what());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const ControllerSpec& spec = specs[i];
+    if (spec.load_weights.empty()) {
+      texts.emplace_back();
+      continue;
     }
+    try {
+      texts.push_back(read_weights_text(spec.load_weights));
+    } catch (const InputError& e) {
+      throw ConfigError(spec.load_weights_at + ": " + e.what());
+    }
+    // Parsed and fitted to its controller here, not first in the controller's process: a bad
+    // checkpoint is refused before anything starts.
+    build_controller(basics, spec, static_cast<int>(i), &texts.back());
   }
   return texts;
 }

@@ -16,8 +16,8 @@ namespace armloop::controller {
 
 using ControllerSet = std::vector<std::unique_ptr<JointController>>;
 
-// `joint` is 0-based. Throws ConfigError (bad parameters) or InputError (a checkpoint that cannot
-// be read or does not fit the controller), naming the file.
+// `joint` is 0-based. Throws ConfigError: bad parameters, or a checkpoint that cannot be read or
+// does not fit the controller ("scenario:line: ...load_weights: file[:line:column]: reason").
 // `weights_text`: when given, the checkpoint's text to use instead of reading spec.load_weights
 // (the distributed controller gets it from the supervisor, not from a file of its host).
 std::unique_ptr<JointController> build_controller(const contract::RunBasics& basics,
@@ -27,10 +27,11 @@ ControllerSet build_controllers(const contract::RunBasics& basics,
                                 const std::vector<ControllerSpec>& specs);
 
 // The text of every checkpoint the scenario loads, per joint ("" where none): what the supervisor
-// ships to the controllers. Throws ConfigError "scenario_path: checkpoint: reason" when one cannot
-// be read, before anything starts.
-std::vector<std::string> read_checkpoints(const std::vector<ControllerSpec>& specs,
-                                          const std::string& scenario_path);
+// ships to the controllers. Each is read (a regular file within kMaxWeightsBytes) and parsed into
+// its joint's controller, so that a bad one is refused before anything starts: ConfigError
+// "scenario:line: controller[i].neuro_pid.load_weights: file[:line:column]: reason".
+std::vector<std::string> read_checkpoints(const contract::RunBasics& basics,
+                                          const std::vector<ControllerSpec>& specs);
 
 // Where a joint's checkpoint goes: its spec's save_weights, relative to run_dir; "" if the
 // scenario asks for none.

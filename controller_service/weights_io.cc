@@ -1,15 +1,31 @@
 #include "controller_service/weights_io.h"
 
+#include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
 #include <fstream>
-#include <sstream>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 #include "idl/record.pb.h"
 
 namespace armloop::controller {
 namespace {
+
+// The parser's first error as "line:column: message" (1-based), for "file:line" messages.
+class FirstError : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int line, google::protobuf::io::ColumnNumber column,
+                const std::string& message) override {
+    if (first_.empty()) {
+      first_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    }
+  }
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string first_;
+};
 
 template <typename Matrix>
 void put(const Matrix& m, google::protobuf::RepeatedField<double>* out) {
@@ -60,11 +76,7 @@ void write_weights_text(const std::string& path, const std::string& text) {
 }
 
 std::string read_weights_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the weight checkpoint");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  return read_input_file(path, kMaxWeightsBytes, "weight checkpoint");
 }
 
 void save_weights(const std::string& path, const NeuroPid& pid, int joint,
@@ -79,8 +91,12 @@ NeuroPid::Learned load_weights(const std::string& path, const NeuroPid& pid) {
 NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
                                 const NeuroPid& pid) {
   record::WeightsCheckpoint ckpt;
-  if (!google::protobuf::TextFormat::ParseFromString(text, &ckpt)) {
-    throw InputError(path + ": not a WeightsCheckpoint in text format");
+  FirstError errors;
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &ckpt)) {
+    throw InputError(path + ":" + (errors.first().empty() ? "1: parse error" : errors.first()) +
+                     " (not a WeightsCheckpoint in text format)");
   }
   if (ckpt.variant() != pid.params().variant) {
     throw InputError(path + ": weights of variant '" + ckpt.variant() + "', the controller is '" +

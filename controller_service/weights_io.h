@@ -1,11 +1,16 @@
 // Weight checkpoints of the neuro-PID (idl/record.proto: WeightsCheckpoint, text format).
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "controller_service/neuro_pid.h"
 
 namespace armloop::controller {
+
+// The largest checkpoint read: a neuro-PID's is about 6 KiB (two networks of 10 hidden units); a
+// file far above it is not a checkpoint (/dev/zero once crashed the parser after 32 s).
+inline constexpr std::size_t kMaxWeightsBytes = std::size_t{1} << 20;
 
 // The checkpoint in text format, and writing such a text to a file.
 std::string format_weights(const NeuroPid& pid, int joint, const std::string& scenario);
@@ -13,13 +18,14 @@ void write_weights_text(const std::string& path, const std::string& text);
 // Throws InputError naming the file on I/O failure.
 void save_weights(const std::string& path, const NeuroPid& pid, int joint,
                   const std::string& scenario);
-// Throws InputError naming the file when it cannot be read, or its sizes or variant do not
-// match `pid`.
+// Throws InputError naming the file ("file:line:column: reason" for a syntax error) when it cannot
+// be read, or its sizes or variant do not match `pid`.
 NeuroPid::Learned load_weights(const std::string& path, const NeuroPid& pid);
 // The same from a checkpoint's text (as a supervisor ships it over DDS); `path` names its origin.
 NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
                                 const NeuroPid& pid);
-// The file's text; throws InputError naming it.
+// The file's text; throws InputError naming it when it cannot be opened, is not a regular file (a
+// FIFO, a device: refused without blocking) or is larger than kMaxWeightsBytes.
 std::string read_weights_text(const std::string& path);
 
 }  // namespace armloop::controller

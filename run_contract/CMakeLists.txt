@@ -9,7 +9,8 @@
 armloop_library(run_contract
   SOURCES field_check.cc scenario_file.cc param_table.cc reference.cc run_basics.cc
   HEADERS field_check.h scenario_file.h param_table.h run_params.h reference.h run_basics.h
-  PUBLIC_DEPS armloop::common armloop::plant_core armloop::proto_types)
+  PUBLIC_DEPS armloop::common armloop::plant_core armloop::proto_types
+  PRIVATE_DEPS armloop::input_file)
 
 # The scenario over DDS: the supervisor publishes it, the plant and the controllers wait for it.
 armloop_library(run_contract_dds

@@ -9,7 +9,7 @@ namespace armloop::contract {
 
 void FieldCheck::fail(const google::protobuf::Message& parent, const std::string& field, int index,
                       const std::string& path, const std::string& reason) const {
-  throw ConfigError(where_(parent, field, index, path) + ": " + path + ": " + reason);
+  throw ConfigError(at(parent, field, index, path) + ": " + reason);
 }
 
 std::string FieldCheck::num(double v) {

@@ -22,6 +22,11 @@ class FieldCheck {
   FieldCheck(Locator where, std::string base_dir)
       : where_(std::move(where)), base_(std::move(base_dir)) {}
 
+  // "file:line: path": where a message about the field starts (fail() throws with it).
+  std::string at(const google::protobuf::Message& parent, const std::string& field, int index,
+                 const std::string& path) const {
+    return where_(parent, field, index, path) + ": " + path;
+  }
   [[noreturn]] void fail(const google::protobuf::Message& parent, const std::string& field,
                          int index, const std::string& path, const std::string& reason) const;
   void check(bool ok, const google::protobuf::Message& parent, const std::string& field,

@@ -36,6 +36,8 @@ const ParamSpec& kWindowDuration = params::kCommandWindow["duration_s"];
 const ParamSpec& kDelay = params::kCommandWindow["delay_s"];
 const ParamSpec& kCount = params::kCorruptCommands["count"];
 static_assert(kMaxCommandDelaySteps == 256, "say the new limit in delay_s's rule (run_params.h)");
+static_assert(kMaxRecordJointSteps == 4'000'000,
+              "say the new limit in duration_s's rule (run_params.h)");
 constexpr double kNoDuration = std::numeric_limits<double>::quiet_NaN();
 
 plant::ArmParams resolve_arm(const pb::Scenario& s, const FieldCheck& r) {
@@ -176,8 +178,18 @@ RunBasics resolve_basics(const ScenarioSource& source) {
   b.arm = resolve_arm(s, r);
   const int n = b.joint_count();
 
-  b.steps = b.steps_of(top.read<double>(kDurationS));
+  const double duration_s = top.read<double>(kDurationS);
+  b.steps = b.steps_of(duration_s);
   if (b.steps < 1) top.fail(kDurationS, "shorter than one step");
+  // dt and duration_s are bounded (run_params.h): steps ≤ 3.6·10^8, no overflow below.
+  const std::uint64_t joint_steps = b.steps * static_cast<std::uint64_t>(n);
+  if (joint_steps > kMaxRecordJointSteps) {
+    top.fail(kDurationS, FieldCheck::num(duration_s) + " s at dt = " + FieldCheck::num(b.dt()) +
+                             " s is " + std::to_string(b.steps) + " steps × " + std::to_string(n) +
+                             " joints = " + std::to_string(joint_steps) +
+                             " joint-steps, more than the " + std::to_string(kMaxRecordJointSteps) +
+                             " a record holds (run_basics.h): shorten the run or raise arm.dt");
+  }
 
   b.reference = resolve_reference(s, n, r);
   b.seed = top.read<std::uint64_t>(kSeed);

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,14 @@ namespace armloop::contract {
 
 // delay_commands holds at most this many steps of commands (a fixed ring in the controller).
 inline constexpr std::uint64_t kMaxCommandDelaySteps = 256;
+
+// The most a run may record: steps × joints, one record row per joint and step. The record is
+// held whole in memory (the in-process runner, the supervisor's recorder: 120 bytes a joint-step,
+// 0.5 GB at the limit) and written as record.csv (about 290 bytes a joint-step, 1.2 GB at the
+// limit), so a run beyond it would exhaust memory or disk rather than finish. It keeps the
+// paper's two-link arm at its 500 Hz for every duration_s (3600 s: 1.8 M steps, 3.6 M
+// joint-steps); a six-link arm at 500 Hz may run 22 minutes.
+inline constexpr std::uint64_t kMaxRecordJointSteps = 4'000'000;
 
 // A scripted fault (scenario `faults.script`), resolved to steps. The supervisor's launcher kills
 // and restarts controllers and sends corrupt commands; a controller drops or delays its own.
@@ -64,8 +73,13 @@ struct RunBasics {
 
   int joint_count() const { return arm.joint_count(); }
   double dt() const { return arm.dt; }
+  // round(seconds / dt), saturated: 0 for a negative or NaN time, the largest beyond 2^63 (a
+  // bound any caller refuses; llround there would be undefined).
   std::uint64_t steps_of(double seconds) const {
-    return static_cast<std::uint64_t>(std::llround(seconds / dt()));
+    const double n = std::round(seconds / dt());
+    if (!(n >= 0.0)) return 0;
+    if (n >= 9.2e18) return std::numeric_limits<std::uint64_t>::max();
+    return static_cast<std::uint64_t>(n);
   }
   // The torque the plant applies for a commanded u (limited_torque).
   double applied_torque(double u) const { return limited_torque(torque_limit, u); }

@@ -14,7 +14,8 @@ inline constexpr ParamSpec kScenarioSpecs[] = {
     {"description", PT::kString, dflt_str(""), kNoBound, kNoBound, "",
      "what the run is, in a line (the summary and the report show it)"},
     {"duration_s", PT::kDouble, required(), gt(0), le(3600), "s",
-     "run length; steps = round(duration_s / dt)", "", "", "at least one step"},
+     "run length; steps = round(duration_s / dt)", "", "",
+     "at least one step; steps × joints at most 4 000 000 (what the record holds)"},
     {"seed", PT::kUInt64, dflt(0), kNoBound, kNoBound, "",
      "seeds the initial weights and the measurement noise: same seed, same record "
      "(`armloop run --seed` replaces it)"},
@@ -27,7 +28,10 @@ inline constexpr ParamTable kScenario =
 inline constexpr ParamSpec kArmSpecs[] = {
     {"gravity", PT::kDouble, dflt(9.81), ge(0), kNoBound, "m/s²",
      "gravity, along −y in the arm's plane", "g"},
-    {"dt", PT::kDouble, dflt(0.002), gt(0), le(0.1), "s",
+    // At least 10 µs: 100 kHz is beyond any joint servo loop (1-20 kHz), and duration_s's 3600 s
+    // at it stay 3.6·10^8 steps, exact in a double; below, a typo (1e-300, 1e-9) meant a step
+    // count past any record and a crash. The record's own limit is duration_s's rule.
+    {"dt", PT::kDouble, dflt(0.002), ge(1e-5), le(0.1), "s",
      "the step of the plant (RK4) and of the controllers", "dt", "§V"},
     {"payload_link", PT::kUInt32, dflt(0, "0: the last link (the tool)"), ge(1), le(kJoints), "",
      "the link whose distal end carries the payload"},

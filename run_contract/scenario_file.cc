@@ -3,13 +3,14 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <vector>
 
 #include "common/errors.h"
+#include "common/input_file.h"
 
 namespace armloop::contract {
 namespace {
@@ -31,12 +32,20 @@ class CollectFirstError : public google::protobuf::io::ErrorCollector {
   std::string first_;
 };
 
-using TreeIndex = std::map<const Message*, const TextFormat::ParseInfoTree*>;
+// Where a message of the file is: its location tree, and the line (0-based) where it opens
+// (the line of its field in the enclosing message; 0 for the file's top level).
+struct Place {
+  const TextFormat::ParseInfoTree* tree = nullptr;
+  int line = 0;
+};
+using TreeIndex = std::map<const Message*, Place>;
 
-// Maps every parsed message to its location tree, so an error can name the line of any field.
-void index_trees(const Message& msg, const TextFormat::ParseInfoTree* tree, TreeIndex& out) {
+// Maps every parsed message to its place, so an error can name the line of any field, and that of
+// the enclosing message for a field the file leaves out.
+void index_trees(const Message& msg, const TextFormat::ParseInfoTree* tree, int line,
+                 TreeIndex& out) {
   if (tree == nullptr) return;
-  out[&msg] = tree;
+  out[&msg] = {tree, line};
   const auto* reflection = msg.GetReflection();
   std::vector<const google::protobuf::FieldDescriptor*> fields;
   reflection->ListFields(msg, &fields);
@@ -46,12 +55,51 @@ void index_trees(const Message& msg, const TextFormat::ParseInfoTree* tree, Tree
     if (field->is_repeated()) {
       for (int i = 0; i < reflection->FieldSize(msg, field); ++i) {
         index_trees(reflection->GetRepeatedMessage(msg, field, i), tree->GetTreeForNested(field, i),
-                    out);
+                    std::max(tree->GetLocation(field, i).line, line), out);
       }
     } else {
-      index_trees(reflection->GetMessage(msg, field), tree->GetTreeForNested(field, -1), out);
+      index_trees(reflection->GetMessage(msg, field), tree->GetTreeForNested(field, -1),
+                  std::max(tree->GetLocation(field, -1).line, line), out);
     }
   }
+}
+
+// The 0-based line of the deepest message along `path` ("faults.script[0].kill_controller.x")
+// that the file has, from the top-level message `root`; 0 when none.
+int enclosing_line(const Message& root, const TreeIndex& trees, const std::string& path) {
+  const Message* msg = &root;
+  int line = 0;
+  std::size_t start = 0;
+  while (start < path.size()) {
+    const std::size_t dot = path.find('.', start);
+    const std::string part =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    start = dot == std::string::npos ? path.size() : dot + 1;
+    const std::size_t bracket = part.find('[');
+    const std::string name = part.substr(0, bracket);
+    int index = -1;
+    if (bracket != std::string::npos) index = std::atoi(part.c_str() + bracket + 1);
+    const auto* field = msg->GetDescriptor()->FindFieldByName(name);
+    if (field == nullptr ||
+        field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_MESSAGE ||
+        field->is_map()) {
+      break;
+    }
+    const auto* reflection = msg->GetReflection();
+    const Message* next = nullptr;
+    if (field->is_repeated()) {
+      if (index < 0 || index >= reflection->FieldSize(*msg, field)) break;
+      next = &reflection->GetRepeatedMessage(*msg, field, index);
+    } else {
+      if (!reflection->HasField(*msg, field)) break;
+      next = &reflection->GetMessage(*msg, field);
+    }
+    const auto it = trees.find(next);
+    if (it == trees.end()) break;
+    msg = next;
+    line = it->second.line;
+  }
+  return line;
 }
 
 }  // namespace
@@ -79,19 +127,25 @@ ScenarioSource ScenarioSource::parse(const std::string& text, const std::string&
   }
   if (seed) parsed->proto.set_seed(*seed);
   if (edit) edit(parsed->proto);
-  index_trees(parsed->proto, &parsed->tree, parsed->trees);
+  index_trees(parsed->proto, &parsed->tree, 0, parsed->trees);
 
   const Parsed* p = parsed.get();
+  // A field the file leaves out is named at the line of the nearest enclosing message the file
+  // has (line 1 for the top level), so that every message carries a line.
   Locator where = [p](const Message& parent, const std::string& field, int index,
-                      const std::string&) {
-    const auto it = p->trees.find(&parent);
+                      const std::string& field_path) {
     const auto* descriptor = parent.GetDescriptor()->FindFieldByName(field);
-    if (it != p->trees.end() && descriptor != nullptr) {
-      const int i = descriptor->is_repeated() ? std::max(index, 0) : -1;
-      const auto loc = it->second->GetLocation(descriptor, i);
-      if (loc.line >= 0) return p->path + ":" + std::to_string(loc.line + 1);
+    if (const auto it = p->trees.find(&parent); it != p->trees.end()) {
+      if (descriptor != nullptr) {
+        const int i = descriptor->is_repeated() ? std::max(index, 0) : -1;
+        const auto loc = it->second.tree->GetLocation(descriptor, i);
+        if (loc.line >= 0) return p->path + ":" + std::to_string(loc.line + 1);
+      }
+      return p->path + ":" + std::to_string(it->second.line + 1);
     }
-    return p->path;  // the field is absent from the file
+    // `parent` is not in the file (a default instance): its place is that of the deepest message
+    // of `field_path` the file has.
+    return p->path + ":" + std::to_string(enclosing_line(p->proto, p->trees, field_path) + 1);
   };
   const std::string base = std::filesystem::path(path).parent_path().string();
   parsed->check = std::make_unique<FieldCheck>(std::move(where), base.empty() ? "." : base);
@@ -105,11 +159,11 @@ const std::string& ScenarioSource::path() const { return parsed_->path; }
 const FieldCheck& ScenarioSource::check() const { return *parsed_->check; }
 
 std::string read_scenario_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open the scenario file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
+  try {
+    return read_input_file(path, kMaxScenarioBytes, "scenario file");
+  } catch (const InputError& e) {
+    throw ConfigError(e.what());  // a bad scenario file is bad input: exit 2, nothing started
+  }
 }
 
 }  // namespace armloop::contract

@@ -5,6 +5,7 @@
 // names the file and line of the field at fault: ConfigError "path:line: field: reason".
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -38,7 +39,13 @@ class ScenarioSource {
   std::shared_ptr<const Parsed> parsed_;
 };
 
-// The file's text; throws ConfigError naming it.
+// The largest scenario file read: the shipped ones are under 2 KiB, and the longest conceivable
+// one (16 links, a controller entry and events for each) some tens of KiB; above that it is not a
+// scenario (/dev/zero, a log given by mistake) and reading it on would only cost time and memory.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;
+
+// The file's text; throws ConfigError naming it when it cannot be opened, is not a regular file
+// (a FIFO, a device: refused without blocking) or is larger than kMaxScenarioBytes.
 std::string read_scenario_text(const std::string& path);
 
 }  // namespace armloop::contract

@@ -53,6 +53,9 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
   supervisor::ControllerSet controllers;
   try {
     controllers = controller::build_controllers(cfg, cfg.controllers);
+  } catch (const ConfigError& e) {
+    std::cerr << "armloop run: " << e.what() << "\n";  // it names the scenario's line
+    return cli::kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
     return cli::kExitUsage;
@@ -176,8 +179,8 @@ int main(int argc, char** argv) {
   cli::RealtimeOptions realtime;
   cli::add_realtime_flags(*run, realtime);
   std::optional<std::uint64_t> seed;
-  run->add_option("--seed", seed,
-                  "Replace the scenario's seed (initial weights, measurement noise)");
+  cli::add_seed_flag(*run, seed,
+                     "Replace the scenario's seed (initial weights, measurement noise)");
   cli::add_dds_flags(*run, domain, profile);  // distributed modes
   run->add_flag("--no-sensitivity-probe", no_probe,
                 "inprocess: skip the analysis-only finite difference of the plant (its record "

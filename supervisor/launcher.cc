@@ -249,9 +249,10 @@ int launch_distributed(const LaunchOptions& o) {
   RunConfig cfg;
   try {
     cfg = parse_scenario(contract::read_scenario_text(o.scenario_path), o.scenario_path, o.seed);
-    controller::read_checkpoints(cfg.controllers,
-                                 o.scenario_path);  // a missing checkpoint: nothing started
-    dds::profile_file(o.profile);  // an unknown profile: one message, nothing started
+    controller::read_checkpoints(cfg, cfg.controllers);  // a bad checkpoint: nothing started
+    // The profile loaded as each service will load it (an unknown name, a FIFO, bad XML, no
+    // 'armloop' participant profile): one message, nothing started.
+    dds::load_profile(o.profile);
     joints = cfg.joint_count();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop run: %s\n", e.what());

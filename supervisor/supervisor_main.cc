@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "freerun"}))
       ->capture_default_str();
   app.add_option("--out", o.out_dir, "Run directory (default runs/<scenario name>)");
-  app.add_option("--seed", o.seed, "Replace the scenario's seed");
+  cli::add_seed_flag(app, o.seed, "Replace the scenario's seed");
   cli::add_dds_flags(app, o.domain, o.profile);
   app.add_flag("--no-figures", no_figures, "Do not draw the figures");
   cli::add_timeout_s(app, "--ready-timeout-s", o.ready_timeout,

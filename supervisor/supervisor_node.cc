@@ -286,7 +286,7 @@ int run_supervisor_node(const SupervisorOptions& o) {
   try {
     text = contract::read_scenario_text(o.scenario_path);
     cfg = parse_scenario(text, o.scenario_path, o.seed);
-    weights = controller::read_checkpoints(cfg.controllers, o.scenario_path);
+    weights = controller::read_checkpoints(cfg, cfg.controllers);
     if (cfg.joint_count() > 31) throw ConfigError(o.scenario_path + ": at most 31 joints");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop-supervisor: %s\n", e.what());

@@ -107,6 +107,8 @@ armloop_test(computed_torque_test SOURCES controller_service/computed_torque_tes
              DEPS armloop::controller_core LABELS unit)
 armloop_test(controller_config_test SOURCES controller_service/controller_config_test.cc
              DEPS armloop::controller_config LABELS unit)
+armloop_test(weights_io_test SOURCES controller_service/weights_io_test.cc
+             DEPS armloop::controller_config LABELS unit)
 # The controller node's protocol, pure; allocation_counter.cc counts operator new in the binary.
 armloop_test(step_responder_test SOURCES controller_service/step_responder_test.cc
              common/allocation_counter.cc DEPS armloop::controller_config LABELS unit)
@@ -214,6 +216,13 @@ add_test(NAME bad_scenarios
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_scenarios_test.sh
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_scenarios PROPERTIES LABELS "tool" TIMEOUT 120)
+# Hostile files made at test time (a FIFO, a symlink to /dev/zero, a sparse 3 GiB file) as the
+# scenario, as a weight checkpoint and as --profile, and bad --seed values: each exit 2 naming the
+# file or flag, nothing started (counted with strace where it may trace).
+add_test(NAME bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_input_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_input PROPERTIES LABELS "tool" TIMEOUT 180)
 add_test(NAME tools_diff_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/tools_test.sh
                  $<TARGET_FILE:armloop> ${PROJECT_SOURCE_DIR})

@@ -5,8 +5,10 @@
 #include <sys/mman.h>
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "common/errors.h"
 
@@ -52,6 +54,24 @@ TEST(CliTest, TimeoutFlagsSetTheDurationInTheirUnitAndShowTheDefault) {
   CLI::App zero{"test", "armloop-test"};
   add_timeout_s(zero, "--ready-timeout-s", ready, "ready");
   EXPECT_THROW(zero.parse(std::vector<std::string>{"0", "--ready-timeout-s"}), CLI::ParseError);
+}
+
+// --seed -1 once ran as 2^64 - 1 (strtoull's reading): only decimal digits within uint64 pass.
+TEST(CliTest, ASeedIsAnUnsignedDecimalWithin64Bits) {
+  const auto parse_seed = [](const std::string& value) -> std::optional<std::uint64_t> {
+    CLI::App app{"test", "armloop-test"};
+    std::optional<std::uint64_t> seed;
+    add_seed_flag(app, seed, "seed");
+    app.parse(std::vector<std::string>{value, "--seed"});
+    return seed;
+  };
+  EXPECT_EQ(parse_seed("0"), 0u);
+  EXPECT_EQ(parse_seed("42"), 42u);
+  EXPECT_EQ(parse_seed("18446744073709551615"), 18446744073709551615u);
+  for (const char* bad :
+       {"-1", "18446744073709551616", "99999999999999999999", "1e3", "0x10", "+1", " 1", ""}) {
+    EXPECT_THROW(parse_seed(bad), CLI::ValidationError) << "'" << bad << "'";
+  }
 }
 
 TEST(CliTest, UnknownLogLevelIsAConfigError) {

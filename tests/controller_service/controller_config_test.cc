@@ -35,7 +35,8 @@ TEST(ControllerConfigTest, EachJointResolvesItsOwnEntryOrTheJointZeroOne) {
   EXPECT_EQ(j2.neuro.seed, 7u * 1000003u + 2u);
   EXPECT_DOUBLE_EQ(j2.neuro.dt, 0.002);
   EXPECT_EQ(j2.load_weights, "d/w/j2.textproto");  // the scenario's folder, the joint's number
-  EXPECT_EQ(j2.save_weights, "out-2.textproto");   // the run directory's
+  EXPECT_EQ(j2.load_weights_at, "d/t.textproto:5: controller[1].neuro_pid.load_weights");
+  EXPECT_EQ(j2.save_weights, "out-2.textproto");  // the run directory's
 }
 
 TEST(ControllerConfigTest, EveryJointInOrderAsTheSupervisorResolvesThem) {

@@ -263,10 +263,11 @@ TEST(ParamTableTest, MessagesNameTheFileAndTheLineOfTheField) {
                                  "faults");
             }),
             "t.textproto:5: faults.hold_max_s: must be in [0, 3600] s, got -1");
-  // An unset field of a list's element: at the element's line, when the reader knows it.
+  // An unset field of a list's element: at the element's line, whether the reader is told the
+  // element or not (the element is the enclosing message the file has).
   ParamReader link(src.check(), s.arm().links(0), "arm.links[0]");
   EXPECT_EQ(config_error([&] { link.read<double>(params::kLink["mass_kg"]); }),
-            "t.textproto: arm.links[0].mass_kg: must be > 0 kg, got 0");
+            "t.textproto:8: arm.links[0].mass_kg: must be > 0 kg, got 0");
   link.in_element(s.arm(), "links", 0);
   EXPECT_EQ(config_error([&] { link.read<double>(params::kLink["mass_kg"]); }),
             "t.textproto:8: arm.links[0].mass_kg: must be > 0 kg, got 0");
@@ -276,7 +277,7 @@ TEST(ParamTableTest, MessagesNameTheFileAndTheLineOfTheField) {
               read_param<std::string>(unnamed.check(), unnamed.proto(), params::kScenario["name"],
                                       "");
             }),
-            "t.textproto: name: required (the run's name)");
+            "t.textproto:1: name: required (the run's name)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -444,7 +445,8 @@ TEST(ParamTableTest, ThePageHasARowPerField) {
   std::ostringstream page;
   supervisor::write_scenario_parameters(page);
   const std::string md = page.str();
-  EXPECT_THAT(md, HasSubstr("| `duration_s` | double | required | (0, 3600]; at least one step | "
+  EXPECT_THAT(md, HasSubstr("| `duration_s` | double | required | (0, 3600]; at least one step; "
+                            "steps × joints at most 4 000 000 (what the record holds) | "
                             "s | run length; steps = round(duration_s / dt) |  | "
                             "run_contract/run_basics.cc |"));
   EXPECT_THAT(md, HasSubstr("| `alpha_u` | optional double | 0.008 (paper), 0.02 (normalized) | "

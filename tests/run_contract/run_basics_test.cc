@@ -6,6 +6,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "common/errors.h"
 #include "plant_service/arm_dynamics.h"
 
@@ -95,17 +98,48 @@ faults {
 }
 
 TEST(RunBasicsTest, RejectsBadValuesWithTheLineOfTheField) {
-  EXPECT_THAT(error_of("duration_s: 1\n"), HasSubstr("t.textproto: name: required"));
+  // A field the file leaves out: at the line of the enclosing message, line 1 at the top level.
+  EXPECT_THAT(error_of("duration_s: 1\n"), HasSubstr("t.textproto:1: name: required"));
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 0.0001\n"),
               HasSubstr("t.textproto:2: duration_s: shorter than one step"));
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\narm { dt: 0.5 }\n"),
-              HasSubstr(":3: arm.dt: must be in (0, 0.1]"));
+              HasSubstr(":3: arm.dt: must be in [1e-05, 0.1]"));
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\nfaults {\n script { t_s: 0.1 joint: 3 "
                        "kill_controller {} }\n}\n"),
               HasSubstr(":4: faults.script[0].joint: must be 1..2"));
   EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\nfaults {\n script { t_s: 0.1 joint: 1 "
                        "delay_commands { duration_s: 0.1 delay_s: 1 } }\n}\n"),
               HasSubstr("delay_commands.delay_s: must be 1..256 steps"));
+}
+
+// dt within [10 µs, 100 ms] (run_params.h): below it, 1e-300 once overflowed the step count
+// (std::length_error) and 1e-9 exhausted memory (std::bad_alloc).
+TEST(RunBasicsTest, RefusesAStepOutsideItsPhysicalRange) {
+  for (const char* dt : {"1e-300", "1e-9", "1e-6", "0.2"}) {
+    EXPECT_THAT(error_of(std::string("name: \"t\"\nduration_s: 1\narm {\n  dt: ") + dt + "\n}\n"),
+                HasSubstr("t.textproto:4: arm.dt: must be in [1e-05, 0.1] s, got"))
+        << dt;
+  }
+  EXPECT_EQ(basics("name: \"t\"\nduration_s: 0.01\narm { dt: 1e-5 }\n").steps, 1000u);
+}
+
+// steps × joints at most kMaxRecordJointSteps: 4 000 000 = 2 000 000 steps of the two-link arm.
+TEST(RunBasicsTest, RefusesARunLongerThanTheRecordHolds) {
+  // 3600 s at 500 Hz: 1 800 000 steps × 2 joints = 3 600 000 joint-steps, within.
+  EXPECT_EQ(basics("name: \"t\"\nduration_s: 3600\n").steps, 1800000u);
+  // 30 s at 100 kHz: 3 000 000 steps × 2 = 6 000 000, beyond; named at duration_s's line.
+  EXPECT_THAT(error_of("name: \"t\"\nduration_s: 30\narm { dt: 1e-5 }\n"),
+              HasSubstr("t.textproto:2: duration_s: 30 s at dt = 1e-05 s is 3000000 steps × 2 "
+                        "joints = 6000000 joint-steps, more than the 4000000 a record holds"));
+}
+
+// round(seconds / dt) never overflows: a huge or NaN time saturates instead of being undefined.
+TEST(RunBasicsTest, StepsOfSaturates) {
+  const RunBasics b = basics("name: \"t\"\nduration_s: 1\n");
+  EXPECT_EQ(b.steps_of(1e300), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(b.steps_of(-1.0), 0u);
+  EXPECT_EQ(b.steps_of(std::nan("")), 0u);
+  EXPECT_EQ(b.steps_of(0.5), 250u);
 }
 
 }  // namespace

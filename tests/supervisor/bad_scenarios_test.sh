@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Every malformed scenario file of tests/supervisor/data/bad_scenarios is rejected before anything
-# starts: exit code 2, one message naming the file (with the line of the offending field where the
-# file has it) and the field or reason, by `armloop run --mode inprocess`, by the distributed
-# launcher `armloop run` and by `armloop-supervisor`. The first line of each file says what to
-# expect: "# expect: :LINE:|TEXT" (LINE may be empty).
+# starts: exit code 2, one message naming the file and line (the offending field's where the file
+# has it, else its enclosing message's, line 1 at the top level) and the field or reason, by
+# `armloop run --mode inprocess`, by the distributed launcher `armloop run` and by
+# `armloop-supervisor`. The first line of each file says what to
+# expect: "# expect: :LINE:|TEXT".
 #   bad_scenarios_test.sh BUILD_DIR SOURCE_DIR
 set -euo pipefail
 build=$1
@@ -16,6 +17,8 @@ for f in "$dir"/*.textproto; do
   expect=$(head -1 "$f" | sed 's/^# expect: //')
   where=${expect%%|*}
   what=${expect#*|}
+  # Every message carries a line: a field the file leaves out is named at its enclosing message's.
+  [[ $where == :*: ]] || { echo "FAIL $(basename "$f"): its expect line names no line" >&2; exit 1; }
   for cmd in "run --mode inprocess" "run --mode lockstep" supervisor; do
     if [[ $cmd == supervisor ]]; then
       argv=("$build/supervisor/armloop-supervisor" "$f" --out "$tmp/out" --domain 231)

@@ -38,7 +38,7 @@ CONTROLLER_PLANT_HEADERS = RUN_CONTRACT_PLANT_HEADERS
 SERVICE_TARGETS = re.compile(r"^(plant_core|plant_config|plant_loop|plant_replay|plant_node|"
                              r"armloop-plant|armloop-plant-sim|controller_core|controller_config|"
                              r"controller_node|armloop-controller|run_contract|run_contract_dds|"
-                             r"common|cli|dds_runtime|dds_types|proto_types)$")
+                             r"common|cli|input_file|dds_runtime|dds_types|proto_types)$")
 SUPERVISOR_TARGETS = re.compile(r"^(supervisor_\w+|armloop|armloop-supervisor)$")
 PLANT_TARGETS = re.compile(r"^(plant_\w+|armloop-plant(-sim)?)$")
 CONTROLLER_TARGETS = re.compile(r"^(controller_\w+|armloop-controller)$")

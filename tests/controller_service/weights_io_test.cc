@@ -1,0 +1,111 @@
+// Weight checkpoints read back: only a regular file of bounded size (a FIFO or /dev/zero named by
+// load_weights once hung or crashed a run), syntax errors at the checkpoint's file:line:column,
+// and every error of a scenario's checkpoint at the scenario's line of load_weights, before any
+// process starts (read_checkpoints).
+#include "controller_service/weights_io.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "common/errors.h"
+#include "controller_service/controller_setup.h"
+
+namespace armloop::controller {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class WeightsIoTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = ::testing::TempDir() + "armloop-weights-io-test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A scenario in the temp folder whose joints load `weights` (relative to it).
+  std::string scenario(const std::string& weights) const {
+    const std::string path = dir_ + "/s.textproto";
+    std::ofstream(path) << "name: \"t\"\nduration_s: 1\n"
+                        << "controller { joint: 0 neuro_pid { variant: \"paper\"\n"
+                        << "  load_weights: \"" << weights << "\" } }\n";
+    return path;
+  }
+  template <typename F>
+  static std::string error_of(F f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  }
+  // read_checkpoints of the scenario at `path`, as the launcher calls it before starting.
+  static void read_all(const std::string& path) {
+    const auto src = contract::ScenarioSource::parse(contract::read_scenario_text(path), path);
+    const contract::RunBasics b = contract::resolve_basics(src);
+    read_checkpoints(b, resolve_controllers(src, b));
+  }
+  void write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ + "/" + name) << text;
+  }
+
+  std::string dir_;
+};
+
+TEST_F(WeightsIoTest, ACheckpointWrittenIsReadBackWhole) {
+  const std::string path = scenario("w.textproto");
+  const auto src = contract::ScenarioSource::parse(contract::read_scenario_text(path), path);
+  const contract::RunBasics b = contract::resolve_basics(src);
+  const auto specs = resolve_controllers(src, b);
+  auto fresh = specs[0];
+  fresh.load_weights.clear();
+  const auto c = build_controller(b, fresh, 0);
+  const auto& pid = dynamic_cast<const NeuroPid&>(*c);
+  write("w.textproto", format_weights(pid, 1, "t"));
+  EXPECT_EQ(read_checkpoints(b, specs)[0], format_weights(pid, 1, "t"));
+  EXPECT_EQ(load_weights(dir_ + "/w.textproto", pid).phi.w1, pid.learned().phi.w1);
+}
+
+TEST_F(WeightsIoTest, OnlyARegularFileOfBoundedSizeIsRead) {
+  const std::string fifo = dir_ + "/fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THAT(error_of([&] { read_weights_text(fifo); }),
+              HasSubstr(fifo + ": a FIFO, not a regular file"));
+  EXPECT_THAT(error_of([&] { read_weights_text("/dev/zero"); }),
+              HasSubstr("/dev/zero: a character device, not a regular file"));
+  const std::string huge = dir_ + "/huge.textproto";
+  write("huge.textproto", "");
+  fs::resize_file(huge, std::uintmax_t{8} << 30);  // sparse: 8 GiB, nothing written
+  EXPECT_THAT(error_of([&] { read_weights_text(huge); }),
+              HasSubstr(huge + ": 8589934592 bytes, more than the 1 MiB a weight checkpoint"));
+  EXPECT_THAT(error_of([&] { read_weights_text(dir_ + "/none"); }), HasSubstr("cannot open"));
+}
+
+TEST_F(WeightsIoTest, EveryBadCheckpointIsNamedAtTheScenariosLineAndItsOwn) {
+  // The scenario names the file on its line 4.
+  const std::string at = dir_ + "/s.textproto:4: controller[0].neuro_pid.load_weights: ";
+  EXPECT_THAT(error_of([&] { read_all(scenario("/dev/zero")); }),
+              HasSubstr(at + "/dev/zero: a character device, not a regular file"));
+  write("bad.textproto", "variant: \"paper\"\nphi_w1: [1,\n  oops ]\n");
+  EXPECT_THAT(error_of([&] { read_all(scenario("bad.textproto")); }),
+              HasSubstr(at + dir_ + "/bad.textproto:3:3: Expected double, got: oops"));
+  write("short.textproto", "variant: \"paper\"\nphi_w1: [1, 2]\n");
+  EXPECT_THAT(error_of([&] { read_all(scenario("short.textproto")); }),
+              HasSubstr(at + dir_ + "/short.textproto: phi_w1 has 2 values, expected"));
+  write("other.textproto", "variant: \"normalized\"\n");
+  EXPECT_THAT(error_of([&] { read_all(scenario("other.textproto")); }),
+              HasSubstr("weights of variant 'normalized', the controller is 'paper'"));
+  // ConfigError: bad input, exit 2.
+  EXPECT_THROW(read_all(scenario("/dev/zero")), ConfigError);
+}
+
+}  // namespace
+}  // namespace armloop::controller
