@@ -20,9 +20,14 @@ target_compile_definitions(supervisor_io PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
 
+# The Fast DDS shared-memory files a run's killed processes leave: found and removed by the
+# launcher (no DDS entity: file names, /proc and /dev/shm).
+armloop_library(supervisor_shm SOURCES shm_cleanup.cc HEADERS shm_cleanup.h)
+
 armloop_executable(armloop
   SOURCES armloop_main.cc launcher.cc monitor.cc
-  DEPS supervisor_io supervisor_core armloop::cli armloop::dds_runtime spdlog::spdlog)
+  DEPS supervisor_io supervisor_core supervisor_shm armloop::cli armloop::dds_runtime
+       spdlog::spdlog)
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")

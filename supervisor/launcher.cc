@@ -20,6 +20,7 @@
 #include "common/stop_signal.h"
 #include "controller_service/controller_setup.h"
 #include "supervisor/run_config.h"
+#include "supervisor/shm_cleanup.h"
 
 extern char** environ;
 
@@ -94,7 +95,7 @@ class FaultScript {
 
   // Applies what is due; returns the child index whose process must start again, if any.
   void poll(std::vector<Child>& children, const std::string& injector_bin,
-            const std::vector<std::string>& common) {
+            const std::vector<std::string>& common, ShmCleanup& shm) {
     if (!active()) return;
     msg::PlantState st;
     while (dds::take_valid(state_reader_, st)) step_ = std::max<std::uint64_t>(step_, st.step());
@@ -108,6 +109,7 @@ class FaultScript {
           spdlog::warn("fault script: controller {} is not running, nothing to kill", f.joint);
           continue;
         }
+        shm.observe(c->pid);    // what it maps now, to remove once it is gone
         kill(c->pid, SIGKILL);  // by PID: a process this launcher started
         c->killed_by_script = true;
         log(now, "kill_controller", f.joint, c->pid);
@@ -139,6 +141,10 @@ class FaultScript {
       it = restarts_.erase(it);
     }
   }
+
+  // Deletes the launcher's own participant (it maps its peers' segments and ports: they would
+  // count as in use).
+  void close() { participant_.reset(); }
 
   // faults.csv: what the launcher did, at which plant step (as last seen: the plant may be a
   // step or two further).
@@ -272,6 +278,12 @@ int launch_distributed(const LaunchOptions& o) {
   }
   const std::vector<std::string> common = {
       "--domain", std::to_string(o.domain), "--profile", o.profile, "--log-level", o.log_level};
+  // The domain's ports a previous run left (its launcher killed too) that no live process uses.
+  ShmCleanup shm(o.domain);
+  if (const auto removed = shm.clean_domain_ports(); !removed.empty()) {
+    spdlog::info("removed {} shared-memory files of domain {} that no process uses", removed.size(),
+                 o.domain);
+  }
   std::vector<Child> children;
   if (o.profile == "discovery-server") {
     children.push_back(spawn("discovery-server", {"/usr/bin/fastdds", "discovery", "-i", "0", "-l",
@@ -310,8 +322,21 @@ int launch_distributed(const LaunchOptions& o) {
 
   FaultScript script(cfg, o);
   bool interrupted = false;
+  std::size_t watched = 0;
+  Clock::time_point observed{};
+  // Which shared-memory files each process maps, every 100 ms: a process killed by SIGKILL
+  // cannot remove its own, so the launcher does once all have exited.
+  const auto observe = [&] {
+    for (; watched < children.size(); ++watched) shm.watch(children[watched].pid);
+    if (Clock::now() - observed < std::chrono::milliseconds(100)) return;
+    observed = Clock::now();
+    for (const Child& c : children) {
+      if (c.running) shm.observe(c.pid);
+    }
+  };
   while (reap(children) > 0) {
-    script.poll(children, injector_bin, common);
+    observe();
+    script.poll(children, injector_bin, common, shm);
     if (stop_requested()) {
       interrupted = true;
       std::fprintf(stderr, "armloop run: interrupted, stopping every process\n");
@@ -335,6 +360,13 @@ int launch_distributed(const LaunchOptions& o) {
     signal_all(children, SIGKILL);
     wait_all(children, std::chrono::seconds(5));
   }
+  script.close();
+  if (const auto removed = shm.clean(); !removed.empty()) {
+    spdlog::info("removed {} shared-memory files the run's processes left", removed.size());
+    for (const std::string& f : removed) spdlog::debug("removed /dev/shm/{}", f);
+  }
+  for (const std::string& b : shm.busy()) spdlog::debug("kept /dev/shm/{}*: in use", b);
+  for (const std::string& b : shm.seen()) spdlog::debug("seen /dev/shm/{}*", b);
   const std::string run_dir = o.out_dir.empty() ? "runs/" + cfg.name : o.out_dir;
   script.write(run_dir);
   write_processes(run_dir, children);

@@ -78,6 +78,8 @@ armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
+armloop_test(shm_cleanup_test SOURCES supervisor/shm_cleanup_test.cc
+             DEPS armloop::supervisor_shm LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -203,8 +205,11 @@ add_test(NAME faults_drop_window COMMAND ${faults_test} drop_window 89)
 add_test(NAME faults_plant_kill COMMAND ${faults_test} plant_kill 90)
 add_test(NAME faults_supervisor_kill COMMAND ${faults_test} supervisor_kill 91)
 add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
+# Over shared memory, processes killed by SIGKILL: the launcher leaves no Fast DDS file in
+# /dev/shm (a private one where a mount namespace may be made).
+add_test(NAME faults_shm_clean COMMAND ${faults_test} shm_clean 97)
 set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window faults_plant_kill
-                     faults_supervisor_kill faults_plant_restart
+                     faults_supervisor_kill faults_plant_restart faults_shm_clean
                      PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
 # record is the in-process one), each counted under its reason.

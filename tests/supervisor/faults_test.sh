@@ -16,11 +16,24 @@
 #   supervisor_kill DOMAIN SIGKILL of the supervisor mid-run: the plant ends the run itself, the
 #                 controllers follow; a new run on the same domain then works
 #   plant_restart DOMAIN   a second plant started mid-run refuses to join; the run completes
+#   shm_clean DOMAIN       lockstep runs over shared memory (the default profile) with a process
+#                 killed by SIGKILL (a scripted controller kill and restart, a controller and the
+#                 supervisor killed by PID): no Fast DDS file of the run is left in /dev/shm
 set -euo pipefail
 build=$1
 src=$2
 case_name=$3
 shift 3
+# shm_clean runs in a /dev/shm of its own where it may (a mount namespace with a fresh tmpfs:
+# only this test's processes write there, so "nothing left" is exact); else, or with
+# ARMLOOP_SHM_HOST=1, in the host's, where it counts only new files no live process maps or holds
+# open (another bench's process killed meanwhile would count too).
+if [[ $case_name == shm_clean && -z ${ARMLOOP_PRIVATE_SHM:-} && -z ${ARMLOOP_SHM_HOST:-} ]] \
+    && unshare -m --propagation private true 2> /dev/null; then
+  exec unshare -m --propagation private bash -c \
+    'mount -t tmpfs -o size=256m armloop-shm /dev/shm && ARMLOOP_PRIVATE_SHM=1 exec bash "$@"' \
+    _ "$0" "$build" "$src" "$case_name" "$@"
+fi
 suite=faults
 source "$src/tests/supervisor/lib.sh"
 
@@ -280,6 +293,63 @@ PY
     wait "$launcher" || fail "the run failed after a second plant tried to join"
     check_run "$tmp/run"
     log "a second plant refused: $(grep -o 'run [0-9]* is under way.*' "$tmp/second.out" | head -1)"
+    ;;
+  shm_clean)
+    domain=$1
+    [[ -n ${ARMLOOP_PRIVATE_SHM:-} ]] && log "in a private /dev/shm" \
+      || log "in the host's /dev/shm: new files no live process uses are counted"
+    # shm_files: the Fast DDS shared-memory files now, one a line.
+    shm_files() { ls -A /dev/shm | grep -E '^(sem\.)?fast(rtps|_datasharing)_' | sort || true; }
+    # left BEFORE: the files new since BEFORE that no live process maps or holds open.
+    left() {
+      local used
+      used=$( (cat /proc/[0-9]*/maps; ls -l /proc/[0-9]*/fd) 2> /dev/null \
+        | grep -o '/dev/shm/[^ ]*' | sed 's#/dev/shm/##' | sort -u)
+      comm -13 <(echo "$1") <(shm_files) | comm -23 - <(echo "$used") | tr '\n' ' '
+    }
+    # 1. The scripted kill (the README's fault demo, lockstep): controller 1 killed at 1 s and
+    # started again 0.3 s later, by the launcher.
+    before=$(shm_files)
+    "$armloop" run --mode lockstep --profile default --domain "$domain" \
+      "$scen/fault-kill-restart.textproto" --out "$tmp/scripted" --no-figures \
+      > "$tmp/scripted.out" 2>&1 &
+    launcher=$!
+    started+=("$launcher")
+    peak=0
+    while kill -0 "$launcher" 2> /dev/null; do
+      n=$(shm_files | wc -l)
+      [[ $n -le $peak ]] || peak=$n
+      sleep 0.2
+    done
+    wait "$launcher" || true  # its verdict is the fault suites' concern; here only what it leaves
+    grep -q ",kill_controller,1," "$tmp/scripted/faults.csv" || fail "controller 1 was not killed"
+    [[ $peak -gt 0 ]] || fail "no shared-memory file during the run: not over shared memory"
+    files=$(left "$before")
+    [[ -z $files ]] || fail "scripted kill: shared-memory files left: $files"
+    log "scripted kill of controller 1: $peak Fast DDS files in /dev/shm during the run, none left"
+    # 2. and 3. A controller, then the supervisor, killed by PID from outside mid-run.
+    for victim in armloop-control armloop-supervi; do  # comm is 15 characters
+      before=$(shm_files)
+      "$armloop" run --mode lockstep --profile default --domain "$domain" \
+        "$src/tests/supervisor/data/long-40s.textproto" --out "$tmp/$victim" --no-figures \
+        > "$tmp/$victim.out" 2>&1 &
+      launcher=$!
+      started+=("$launcher")
+      wait_running "$domain"
+      pid=$(child_of "$launcher" "$victim") || fail "no $victim child"
+      mapfile -t children < <(ps -o pid= --ppid "$launcher" | tr -d ' ')
+      started+=("${children[@]}")
+      during=$(shm_files | wc -l)
+      [[ $during -gt 0 ]] || fail "no shared-memory file during the run: not over shared memory"
+      kill -KILL "$pid"
+      wait "$launcher" || true
+      for c in "${children[@]}"; do
+        if kill -0 "$c" 2> /dev/null; then fail "child $c still running"; fi
+      done
+      files=$(left "$before")
+      [[ -z $files ]] || fail "$victim killed: shared-memory files left: $files"
+      log "$victim (pid $pid) killed by SIGKILL: $during Fast DDS files in /dev/shm during the run, none left"
+    done
     ;;
   *)
     fail "unknown case $case_name"
