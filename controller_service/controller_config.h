@@ -25,9 +25,10 @@ struct ControllerSpec {
   // The scenario's |u| limit [N·m] (RunBasics::torque_limit): the PIDs stop integrating while
   // their torque is beyond it (anti-windup, docs/method.md); none: no limit.
   std::optional<double> torque_limit;
-  std::string load_weights;   // taken from the scenario's folder; empty: none
-  std::string save_weights;   // relative to the run directory (or absolute); empty: none
-  std::string label() const;  // "neuro_pid/paper", "fixed_pid", "computed_torque"
+  std::string load_weights;     // taken from the scenario's folder; empty: none
+  std::string load_weights_at;  // "scenario:line: controller[i].neuro_pid.load_weights": messages
+  std::string save_weights;     // relative to the run directory (or absolute); empty: none
+  std::string label() const;    // "neuro_pid/paper", "fixed_pid", "computed_torque"
   // Reads the whole arm's state (PlantState), not only its joint's.
   bool centralized() const { return kind == Kind::kComputedTorque; }
 };

@@ -82,6 +82,8 @@ armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
+armloop_test(shm_cleanup_test SOURCES supervisor/shm_cleanup_test.cc
+             DEPS armloop::supervisor_shm LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -110,6 +112,8 @@ armloop_test(state_archive_test SOURCES controller_service/state_archive_test.cc
 armloop_test(computed_torque_test SOURCES controller_service/computed_torque_test.cc
              DEPS armloop::controller_core LABELS unit)
 armloop_test(controller_config_test SOURCES controller_service/controller_config_test.cc
+             DEPS armloop::controller_config LABELS unit)
+armloop_test(weights_io_test SOURCES controller_service/weights_io_test.cc
              DEPS armloop::controller_config LABELS unit)
 # The controller node's protocol, pure; allocation_counter.cc counts operator new in the binary.
 armloop_test(step_responder_test SOURCES controller_service/step_responder_test.cc
@@ -210,9 +214,12 @@ add_test(NAME faults_restart_delays_loaded COMMAND ${faults_test} restart_delays
 add_test(NAME faults_plant_kill COMMAND ${faults_test} plant_kill 90)
 add_test(NAME faults_supervisor_kill COMMAND ${faults_test} supervisor_kill 91)
 add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
+# Over shared memory, processes killed by SIGKILL: the launcher leaves no Fast DDS file in
+# /dev/shm (a private one where a mount namespace may be made).
+add_test(NAME faults_shm_clean COMMAND ${faults_test} shm_clean 97)
 set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window
                      faults_restart_delays faults_restart_delays_loaded faults_plant_kill
-                     faults_supervisor_kill faults_plant_restart
+                     faults_supervisor_kill faults_plant_restart faults_shm_clean
                      PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
 # record is the in-process one), each counted under its reason.
@@ -224,6 +231,13 @@ add_test(NAME bad_scenarios
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_scenarios_test.sh
                  ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_scenarios PROPERTIES LABELS "tool" TIMEOUT 120)
+# Hostile files made at test time (a FIFO, a symlink to /dev/zero, a sparse 3 GiB file) as the
+# scenario, as a weight checkpoint and as --profile, and bad --seed values: each exit 2 naming the
+# file or flag, nothing started (counted with strace where it may trace).
+add_test(NAME bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/bad_input_test.sh
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(bad_input PROPERTIES LABELS "tool" TIMEOUT 180)
 add_test(NAME tools_diff_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/tools_test.sh
                  $<TARGET_FILE:armloop> ${PROJECT_SOURCE_DIR})
