@@ -95,7 +95,7 @@ class FaultScript {
 
   // Applies what is due; returns the child index whose process must start again, if any.
   void poll(std::vector<Child>& children, const std::string& injector_bin,
-            const std::vector<std::string>& common, ShmCleanup& shm) {
+            const std::vector<std::string>& common) {
     if (!active()) return;
     msg::PlantState st;
     while (dds::take_valid(state_reader_, st)) step_ = std::max<std::uint64_t>(step_, st.step());
@@ -109,7 +109,6 @@ class FaultScript {
           spdlog::warn("fault script: controller {} is not running, nothing to kill", f.joint);
           continue;
         }
-        shm.observe(c->pid);    // what it maps now, to remove once it is gone
         kill(c->pid, SIGKILL);  // by PID: a process this launcher started
         c->killed_by_script = true;
         log(now, "kill_controller", f.joint, c->pid);
@@ -323,20 +322,17 @@ int launch_distributed(const LaunchOptions& o) {
   FaultScript script(cfg, o);
   bool interrupted = false;
   std::size_t watched = 0;
-  Clock::time_point observed{};
-  // Which shared-memory files each process maps, every 100 ms: a process killed by SIGKILL
-  // cannot remove its own, so the launcher does once all have exited.
+  // Every process started (restarts too): a process killed by SIGKILL cannot remove its own
+  // shared-memory files, so the launcher does once all have exited (shm_cleanup.h). No look into
+  // /proc/PID/maps while the run goes on: reading it holds the process's memory-map lock, and
+  // one read every 100 ms stalled both controllers for 6-10 ms (a loss of both joints in free-run,
+  // 3 runs in 3 of faults_kill_freerun).
   const auto observe = [&] {
     for (; watched < children.size(); ++watched) shm.watch(children[watched].pid);
-    if (Clock::now() - observed < std::chrono::milliseconds(100)) return;
-    observed = Clock::now();
-    for (const Child& c : children) {
-      if (c.running) shm.observe(c.pid);
-    }
   };
   while (reap(children) > 0) {
     observe();
-    script.poll(children, injector_bin, common, shm);
+    script.poll(children, injector_bin, common);
     if (stop_requested()) {
       interrupted = true;
       std::fprintf(stderr, "armloop run: interrupted, stopping every process\n");

@@ -141,18 +141,36 @@ std::string record_csv_header(int joint_count) {
 }
 
 void check_run_dir(const std::string& dir) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
+  // The outermost folder this check creates: removed again, so that a run refused later (a bad
+  // scenario) leaves no run directory behind.
+  fs::path created;
+  for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec);
+       p = p.parent_path()) {
+    created = p;
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the run directory: " + ec.message());
-  if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir + ": not a directory");
+  const auto undo = [&] {
+    if (!created.empty()) fs::remove_all(created, ec);
+  };
+  if (!fs::is_directory(dir, ec)) {
+    undo();
+    throw InputError(dir + ": not a directory");
+  }
   const std::string probe = dir + "/.armloop-write-probe";
+  bool written = false;
   {
     std::ofstream out(probe);
     out << "probe\n";
     out.flush();
-    if (!out) throw InputError(dir + ": the run directory is not writable");
+    written = static_cast<bool>(out);
   }
-  std::filesystem::remove(probe, ec);
+  fs::remove(probe, ec);
+  undo();
+  if (!written) throw InputError(dir + ": the run directory is not writable");
 }
 
 std::string sha256_file(const std::string& path) {

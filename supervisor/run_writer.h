@@ -25,9 +25,9 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
                       const RunRecord& record, const RunMetrics& metrics, const RunTiming& timing,
                       const Verdict& verdict);
 
-// Creates the run directory `dir` if needed and proves it writable (a probe file written and
-// removed), before a run starts: a run must not compute for minutes to find it cannot keep its
-// record. Throws InputError naming the directory and why.
+// Proves that the run directory `dir` can be created and written (the folders it lacks made, a
+// probe file written, and both removed again), before a run starts: a run must not compute for
+// minutes to find it cannot keep its record. Throws InputError naming the directory and why.
 void check_run_dir(const std::string& dir);
 
 // Hex SHA-256 of a file's bytes (OpenSSL). Throws InputError if it cannot be read.

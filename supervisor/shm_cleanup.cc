@@ -114,7 +114,8 @@ ShmCleanup::ShmCleanup(int domain, std::string shm_dir, std::string proc_dir)
 
 void ShmCleanup::watch(pid_t pid) {
   // A second early: file times have the file system's granularity.
-  watched_.push_back({pid, Clock::now() - std::chrono::seconds(1)});
+  const Clock::time_point now = Clock::now();
+  watched_.push_back({pid, now - std::chrono::seconds(1), now});
 }
 
 void ShmCleanup::observe(pid_t pid) {
@@ -170,11 +171,24 @@ std::vector<std::string> ShmCleanup::clean() {
       bases.insert(*base);
       continue;
     }
-    const auto pid16 = datasharing_pid16(*base);
-    if (!pid16) continue;
     struct stat st {};
     if (::stat(it->path().c_str(), &st) != 0) continue;
     const auto changed = Clock::from_time_t(st.st_ctime);
+    const auto pid16 = datasharing_pid16(*base);
+    if (!pid16) {
+      // A participant's segment (fastrtps_<16 hex>: a random name; not another domain's port)
+      // made after this run's first process started (file times come from the kernel's coarse
+      // clock, a tick behind: 20 ms of slack): this run's, unless a live process of another maps
+      // it (remove_unused keeps those).
+      const auto made =
+          Clock::from_time_t(st.st_ctim.tv_sec) +
+          std::chrono::duration_cast<Clock::duration>(std::chrono::nanoseconds(st.st_ctim.tv_nsec));
+      if (starts_with(*base, "fastrtps_") && !starts_with(*base, "fastrtps_port") &&
+          !watched_.empty() && made >= watched_.front().exact - std::chrono::milliseconds(20)) {
+        bases.insert(*base);
+      }
+      continue;
+    }
     for (const Watched& w : watched_) {
       // Named after one of this run's processes, and made since it started.
       if (static_cast<std::uint16_t>(w.pid & 0xFFFF) == *pid16 && changed >= w.started) {

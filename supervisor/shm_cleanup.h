@@ -1,9 +1,11 @@
 // The Fast DDS shared-memory files a run's processes leave in /dev/shm when one is killed
 // (SIGKILL runs no destructor), found and removed by the launcher once every process it started
-// has exited. Only files of its own: seen mapped or open by one of its children while it ran
-// (/proc/PID/maps and /proc/PID/fd), the data-sharing segments named after a child's GUID
-// (whose prefix carries the low 16 bits of the PID), and the ports of its own domain; and of those
-// only what no live process maps or holds open, so another bench's live files are never touched.
+// has exited. Only files of its own: the participants' segments made since its first child
+// started, the data-sharing segments named after a child's GUID (whose prefix carries the low 16
+// bits of the PID), the ports of its own domain, and any seen mapped by a child (observe()); and
+// of those only what no live process maps or holds open, so another bench's live files are never
+// touched. (The launcher does not observe() its children while they run: reading
+// /proc/PID/maps holds the process's memory-map lock and stalled the loop.)
 //
 // Fast DDS 2.9's names on Linux (src/cpp/rtps/transport/shared_mem/SharedMemGlobal.hpp,
 // SharedMemManager.hpp, src/cpp/rtps/DataSharing/DataSharingNotification.hpp):
@@ -49,8 +51,8 @@ class ShmCleanup {
 
   // A process this launcher started (its data-sharing files are named after it from now on).
   void watch(pid_t pid);
-  // Reads which shared-memory files `pid` maps or holds open now: called while it runs (the
-  // launcher does so every 100 ms) and right before the launcher kills it.
+  // Reads which shared-memory files `pid` maps or holds open now (/proc/PID/maps and fd). Not
+  // for a process on a deadline: the read holds its memory-map lock.
   void observe(pid_t pid);
   // Removes the files of this run's processes and the ports of its domain that no live process
   // (other than this one) maps or holds open; call when every watched process has exited and this
@@ -75,7 +77,8 @@ class ShmCleanup {
   std::vector<std::string> busy_;
   struct Watched {
     pid_t pid;
-    Clock::time_point started;
+    Clock::time_point started;  // a second early (the data-sharing check compares whole seconds)
+    Clock::time_point exact;    // when watch() was called
   };
   std::vector<Watched> watched_;
 };

@@ -202,9 +202,13 @@ case $case_name in
     rc=0
     bench_wait || rc=$?
     # A joint whose commands fall 3 periods behind is put in safe hold and handed back (faults
-    # issue); the supervisor then exits 1 although the run is complete. On this loaded 2-core VM
-    # that happens now and then in a free run; it is counted here, not a failure of the hosts.
-    if [[ $rc -eq 1 ]] && grep -q "run complete, but joint" "$tmp/supervisor.log"; then rc=0; fi
+    # issue): the run completes with verdict degraded, exit 1, naming each loss. On this loaded
+    # 2-core VM that happens now and then in a free run; it is counted here, not a failure of the
+    # hosts (any other problem is).
+    if [[ $rc -eq 1 ]] && [[ $(summary "$tmp/fr/summary.json" \
+      "all(' without a scripted fault' in p for p in d['verdict']['problems'])") == True ]]; then
+      rc=0
+    fi
     [[ $rc -eq 0 ]] || fail "free run across hosts failed (exit $rc)"
     j="$tmp/fr/summary.json"
     [[ $(summary "$j" "d['steps_recorded']") == 2500 ]] || fail "steps_recorded"

@@ -12,10 +12,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace armloop::supervisor {
@@ -124,6 +126,7 @@ TEST_F(ShmCleanupTest, RemovesWhatAKilledChildLeftAndNothingElse) {
   make(ours);
   make(port);
   make(others);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // beyond the file times' slack
   ShmCleanup shm(3, dir_);
   const pid_t child = child_using(ours[0], ours[1]);
   shm.watch(child);
@@ -134,6 +137,29 @@ TEST_F(ShmCleanupTest, RemovesWhatAKilledChildLeftAndNothingElse) {
   removed.insert(removed.end(), port.begin(), port.end());
   EXPECT_THAT(shm.clean(), UnorderedElementsAreArray(removed));
   EXPECT_THAT(left(), UnorderedElementsAreArray(others));
+}
+
+TEST_F(ShmCleanupTest, ASegmentMadeDuringTheRunIsRemovedUnobservedUnlessALiveProcessMapsIt) {
+  const std::vector<std::string> before = {"fastrtps_00000000000000bb",
+                                           "fastrtps_00000000000000bb_el"};
+  make(before);  // another bench's, older than this run: kept
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // beyond the file times' slack
+  ShmCleanup shm(3, dir_);
+  const pid_t child = child_using("fastrtps_00000000000000bb", "fastrtps_00000000000000bb_el");
+  shm.watch(child);  // never observed: the launcher does not read /proc/PID/maps during a run
+  const std::vector<std::string> ours = {"fastrtps_00000000000000cc",
+                                         "fastrtps_00000000000000cc_el"};
+  make(ours);
+  const std::vector<std::string> live = {"fastrtps_00000000000000dd",
+                                         "fastrtps_00000000000000dd_el"};
+  make(live);
+  const pid_t other = child_using(live[0], live[1]);  // another live process maps it
+  kill_child(child);
+  EXPECT_THAT(shm.clean(), UnorderedElementsAreArray(ours));
+  std::vector<std::string> kept = before;
+  kept.insert(kept.end(), live.begin(), live.end());
+  EXPECT_THAT(left(), UnorderedElementsAreArray(kept));
+  kill_child(other);
 }
 
 TEST_F(ShmCleanupTest, KeepsWhatALiveProcessUses) {
