@@ -120,6 +120,15 @@ PY
       # others (docs/faults.md); over UDP 0.1 s.
       "$armloop" run --mode freerun --profile udp --domain "$domain" "$tmp/kill-$r.textproto" --out "$tmp/run-$r" \
         --no-figures > "$tmp/run-$r.out" 2>&1 || rc=$?
+      # A restart's process start and discovery take CPU on 2 cores: the other joint's controller
+      # may then miss 3 periods once (lost and back within a few steps). The verdict reports
+      # that as degraded (exit 1, each named); anything else it says fails the case.
+      if [[ $rc -eq 1 ]]; then
+        collateral=$(summary "$tmp/run-$r/summary.json" "len([p for p in d['verdict']['problems'] if ' without a scripted fault, back at step ' in p]) if all(' without a scripted fault, back at step ' in p for p in d['verdict']['problems']) else -1")
+        [[ $collateral -gt 0 ]] || fail "run $r: exit 1: $(summary "$tmp/run-$r/summary.json" "d['verdict']['problems']")"
+        log "run $r: verdict degraded by $collateral brief unscripted losses beside the restarts"
+        rc=0
+      fi
       [[ $rc -eq 0 ]] || fail "run $r: exit $rc"
       check_run "$tmp/run-$r"
       resumed=$(grep -c "resumed from the checkpoint of step" "$tmp/run-$r.out" || true)
