@@ -3,9 +3,10 @@
 //               [--profile NAME]                          run a scenario, write the run directory
 //   armloop compare RUN...                                 metrics of several runs side by side
 //   armloop diff RUN_A RUN_B                               identical records, or the first
-//   difference armloop sweep SPEC                                     a grid of in-process runs on
-//   all cores
-// Exit codes: 0 done, 1 the run failed, 2 bad flags or a bad scenario file (nothing was run).
+//                                                          difference, and both verdicts
+//   armloop sweep SPEC                                     a grid of in-process runs on all cores
+// Exit codes of `run` (the run's verdict, docs/faults.md): 0 ok, 1 degraded, failed expectations,
+// failed or interrupted, 3 diverged, 2 bad flags or a bad scenario file (nothing was run).
 #include <spdlog/spdlog.h>
 
 #include <unistd.h>
@@ -169,6 +170,10 @@ int main(int argc, char** argv) {
   app.fallthrough();  // --log-level may also follow the subcommand
 
   auto* run = app.add_subcommand("run", "Run a scenario and write its run directory");
+  run->footer(
+      "Exit code: the run's verdict (summary.json verdict; docs/faults.md): 0 ok, 1 degraded, "
+      "failed_expectations, failed or interrupted, 3 diverged (a state out of bounds stopped "
+      "the run), 2 bad flags or input (nothing started).");
   std::string scenario, mode = "lockstep", out, profile = "default";
   bool no_figures = false, no_probe = false;
   int domain = 0;

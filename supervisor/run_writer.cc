@@ -146,8 +146,7 @@ void check_run_dir(const std::string& dir) {
   // The outermost folder this check creates: removed again, so that a run refused later (a bad
   // scenario) leaves no run directory behind.
   fs::path created;
-  for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec);
-       p = p.parent_path()) {
+  for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
     created = p;
     if (p == p.parent_path()) break;
   }

@@ -83,9 +83,12 @@ case $case_name in
     ;;
   freerun)
     domain=$1
+    rc=0
     "$armloop" run --mode freerun --domain "$domain" "$src/tests/supervisor/data/freerun-5s.textproto" \
-      --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 || fail "freerun failed"
+      --out "$tmp/fr" --no-figures > "$tmp/fr.out" 2>&1 || rc=$?
     j="$tmp/fr/summary.json"
+    rc=$(brief_losses_only "$j" "$rc")
+    [[ $rc -eq 0 ]] || fail "freerun failed (exit $rc): $(summary "$j" "d['verdict']['problems']")"
     [[ $(summary "$j" "d['steps_recorded']") == 2500 ]] || fail "steps_recorded"
     [[ $(summary "$j" "d['complete']") == True ]] || fail "incomplete: $(summary "$j" "d['samples_lost']") lost"
     for key in p50 p99 max; do

@@ -63,7 +63,8 @@ TEST(ShmNamesTest, PortsGiveTheirDomainAndDataSharingFilesTheirPid) {
 class ShmCleanupTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = ::testing::TempDir() + "armloop-shm-cleanup-test";
+    // One folder per test process: ctest runs the cases of this fixture in parallel.
+    dir_ = ::testing::TempDir() + "armloop-shm-cleanup-test-" + std::to_string(::getpid());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
