@@ -8,24 +8,10 @@
 #include "common/errors.h"
 #include "common/input_file.h"
 #include "idl/record.pb.h"
+#include "run_contract/first_parse_error.h"
 
 namespace armloop::controller {
 namespace {
-
-// The parser's first error as "line:column: message" (1-based), for "file:line" messages.
-class FirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (first_.empty()) {
-      first_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-    }
-  }
-  const std::string& first() const { return first_; }
-
- private:
-  std::string first_;
-};
 
 template <typename Matrix>
 void put(const Matrix& m, google::protobuf::RepeatedField<double>* out) {
@@ -91,7 +77,7 @@ NeuroPid::Learned load_weights(const std::string& path, const NeuroPid& pid) {
 NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
                                 const NeuroPid& pid) {
   record::WeightsCheckpoint ckpt;
-  FirstError errors;
+  contract::FirstParseError errors;
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   if (!parser.ParseFromString(text, &ckpt)) {

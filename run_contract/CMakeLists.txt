@@ -9,6 +9,7 @@
 armloop_library(run_contract
   SOURCES field_check.cc scenario_file.cc param_table.cc reference.cc run_basics.cc
   HEADERS field_check.h scenario_file.h param_table.h run_params.h reference.h run_basics.h
+          first_parse_error.h
   PUBLIC_DEPS armloop::common armloop::plant_core armloop::proto_types
   PRIVATE_DEPS armloop::input_file)
 

@@ -11,26 +11,13 @@
 
 #include "common/errors.h"
 #include "common/input_file.h"
+#include "run_contract/first_parse_error.h"
 
 namespace armloop::contract {
 namespace {
 
 using google::protobuf::Message;
 using google::protobuf::TextFormat;
-
-class CollectFirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column,
-                const std::string& message) override {
-    if (first_.empty()) {
-      first_ = std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-    }
-  }
-  const std::string& first() const { return first_; }
-
- private:
-  std::string first_;
-};
 
 // Where a message of the file is: its location tree, and the line (0-based) where it opens
 // (the line of its field in the enclosing message; 0 for the file's top level).
@@ -118,7 +105,7 @@ ScenarioSource ScenarioSource::parse(const std::string& text, const std::string&
                                      const std::function<void(scenario::Scenario&)>& edit) {
   auto parsed = std::make_shared<Parsed>();
   parsed->path = path;
-  CollectFirstError errors;
+  FirstParseError errors;
   TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(&parsed->tree);

@@ -110,12 +110,14 @@ std::optional<std::uint16_t> datasharing_pid16(const std::string& base) {
 }
 
 ShmCleanup::ShmCleanup(int domain, std::string shm_dir, std::string proc_dir)
-    : domain_(domain), shm_dir_(std::move(shm_dir)), proc_dir_(std::move(proc_dir)) {}
+    : domain_(domain),
+      shm_dir_(std::move(shm_dir)),
+      proc_dir_(std::move(proc_dir)),
+      created_(Clock::now()) {}
 
 void ShmCleanup::watch(pid_t pid) {
   // A second early: file times have the file system's granularity.
-  const Clock::time_point now = Clock::now();
-  watched_.push_back({pid, now - std::chrono::seconds(1), now});
+  watched_.push_back({pid, Clock::now() - std::chrono::seconds(1)});
 }
 
 void ShmCleanup::observe(pid_t pid) {
@@ -177,14 +179,16 @@ std::vector<std::string> ShmCleanup::clean() {
     const auto pid16 = datasharing_pid16(*base);
     if (!pid16) {
       // A participant's segment (fastrtps_<16 hex>: a random name; not another domain's port)
-      // made after this run's first process started (file times come from the kernel's coarse
-      // clock, a tick behind: 20 ms of slack): this run's, unless a live process of another maps
-      // it (remove_unused keeps those).
+      // made since this object was (before the launcher starts its first process; file times
+      // come from the kernel's coarse clock, a tick behind: 20 ms of slack): this run's, unless a
+      // live process of another maps it (remove_unused keeps those). (Not since the first
+      // watch(): the launcher's fault-script participant, made between the starts and the first
+      // watch, gave the children time to make theirs: 2 files left, ci-like.)
       const auto made =
           Clock::from_time_t(st.st_ctim.tv_sec) +
           std::chrono::duration_cast<Clock::duration>(std::chrono::nanoseconds(st.st_ctim.tv_nsec));
       if (starts_with(*base, "fastrtps_") && !starts_with(*base, "fastrtps_port") &&
-          !watched_.empty() && made >= watched_.front().exact - std::chrono::milliseconds(20)) {
+          made >= created_ - std::chrono::milliseconds(20)) {
         bases.insert(*base);
       }
       continue;

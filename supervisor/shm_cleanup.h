@@ -1,10 +1,10 @@
 // The Fast DDS shared-memory files a run's processes leave in /dev/shm when one is killed
 // (SIGKILL runs no destructor), found and removed by the launcher once every process it started
-// has exited. Only files of its own: the participants' segments made since its first child
-// started, the data-sharing segments named after a child's GUID (whose prefix carries the low 16
-// bits of the PID), the ports of its own domain, and any seen mapped by a child (observe()); and
-// of those only what no live process maps or holds open, so another bench's live files are never
-// touched. (The launcher does not observe() its children while they run: reading
+// has exited. Only files of its own: the participants' segments made since it was created (before
+// the first child started), the data-sharing segments named after a child's GUID (whose prefix
+// carries the low 16 bits of the PID), the ports of its own domain, and any seen mapped by a child
+// (observe()); and of those only what no live process maps or holds open, so another bench's live
+// files are never touched. (The launcher does not observe() its children while they run: reading
 // /proc/PID/maps holds the process's memory-map lock and stalled the loop.)
 //
 // Fast DDS 2.9's names on Linux (src/cpp/rtps/transport/shared_mem/SharedMemGlobal.hpp,
@@ -46,7 +46,8 @@ class ShmCleanup {
  public:
   using Clock = std::chrono::system_clock;  // file times are wall-clock times
 
-  // `shm_dir` and `proc_dir`: /dev/shm and /proc, other folders in tests.
+  // Made before the run's first process starts: the participants' segments made since are the
+  // run's. `shm_dir` and `proc_dir`: /dev/shm and /proc, other folders in tests.
   explicit ShmCleanup(int domain, std::string shm_dir = "/dev/shm", std::string proc_dir = "/proc");
 
   // A process this launcher started (its data-sharing files are named after it from now on).
@@ -78,9 +79,9 @@ class ShmCleanup {
   struct Watched {
     pid_t pid;
     Clock::time_point started;  // a second early (the data-sharing check compares whole seconds)
-    Clock::time_point exact;    // when watch() was called
   };
   std::vector<Watched> watched_;
+  Clock::time_point created_;  // when this object was made: before the run's first process
 };
 
 }  // namespace armloop::supervisor
