@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -24,7 +25,8 @@ using ::testing::HasSubstr;
 class WeightsIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = ::testing::TempDir() + "armloop-weights-io-test";
+    // One folder per test process: ctest runs the cases of this fixture in parallel.
+    dir_ = ::testing::TempDir() + "armloop-weights-io-test-" + std::to_string(::getpid());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/stat.h>
 
@@ -105,7 +106,8 @@ TEST(ScenarioSourceTest, AMissingFileIsAConfigErrorNamingIt) {
 // Only a regular file within kMaxScenarioBytes is read: a FIFO is refused without blocking (it
 // hung a start), /dev/zero without reading (2 GiB in 25 s before), a huge file by its size.
 TEST(ScenarioSourceTest, OnlyARegularFileOfBoundedSizeIsRead) {
-  const std::string dir = ::testing::TempDir() + "armloop-scenario-file-test";
+  const std::string dir =
+      ::testing::TempDir() + "armloop-scenario-file-test-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string fifo = dir + "/fifo.textproto";
