@@ -8,7 +8,7 @@ target_include_directories(common INTERFACE
 target_link_libraries(common INTERFACE Eigen3::Eigen)
 target_compile_features(common INTERFACE cxx_std_17)
 install(TARGETS common EXPORT armloopTargets)
-install(FILES joint_vector.h errors.h percentile.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
+install(FILES joint_vector.h errors.h percentile.h writer_guid.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/armloop/common)
 
 # Input files read whole (scenarios, weight checkpoints, profiles): regular files, bounded size.
 armloop_library(input_file SOURCES input_file.cc HEADERS input_file.h PUBLIC_DEPS common)

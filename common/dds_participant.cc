@@ -47,10 +47,22 @@ eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
           static_cast<uint32_t>(d.count() % 1000000000)};
 }
 
+WriterGuid writer_guid(const fdds::InstanceHandle_t& h) {
+  WriterGuid g{};
+  for (std::size_t i = 0; i < g.size(); ++i) g[i] = h.value[i];
+  return g;
+}
+
+WriterGuid writer_guid(const fdds::DataWriter* writer) {
+  const eprosima::fastrtps::rtps::GUID_t& guid = writer->guid();
+  WriterGuid g{};
+  for (std::size_t i = 0; i < 12; ++i) g[i] = guid.guidPrefix.value[i];
+  for (std::size_t i = 0; i < 4; ++i) g[12 + i] = guid.entityId.value[i];
+  return g;
+}
+
 std::uint64_t writer_id(const fdds::InstanceHandle_t& h) {
-  std::uint64_t id = 1469598103934665603ULL;  // FNV-1a over the handle's 16 bytes
-  for (std::size_t i = 0; i < 16; ++i) id = (id ^ h.value[i]) * 1099511628211ULL;
-  return id;
+  return armloop::writer_id(writer_guid(h));
 }
 
 std::int32_t publication_matches(fdds::DataWriter* writer) {

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "common/writer_guid.h"
+
 namespace armloop::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -37,7 +39,11 @@ fdds::DomainParticipantQos load_profile(const std::string& profile);
 
 // Fast DDS's duration type from a std::chrono one.
 eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d);
-// A 64-bit id of the writer of a sample (SampleInfo::publication_handle), for ownership checks.
+// The GUID of the writer of a sample (SampleInfo::publication_handle: Fast DDS puts the writer's
+// GUID there), or of a writer of this process.
+WriterGuid writer_guid(const fdds::InstanceHandle_t& publication_handle);
+WriterGuid writer_guid(const fdds::DataWriter* writer);
+// A 64-bit id of the writer of a sample, for ownership checks: writer_id(writer_guid(handle)).
 std::uint64_t writer_id(const fdds::InstanceHandle_t& publication_handle);
 // How many remote endpoints are matched right now.
 std::int32_t publication_matches(fdds::DataWriter* writer);

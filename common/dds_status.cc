@@ -45,6 +45,7 @@ void StatusPublisher::publish(msg::ParticipantState state, std::uint64_t run_id,
   s.startup_s(startup_s_);
   s.step(step);
   s.message(message.substr(0, 256));
+  s.command_writer(command_writer_);
   writer_->write(&s);
 }
 

@@ -21,6 +21,9 @@ class StatusPublisher {
   void publish(msg::ParticipantState state, std::uint64_t run_id, std::uint32_t step = 0,
                const std::string& message = "");
   const std::string& name() const { return name_; }
+  // A controller's claim in the ownership handshake: its JointCommand writer's GUID, carried by
+  // every status from now on (READY is the claim the supervisor accepts; docs/faults.md).
+  void set_command_writer(const WriterGuid& writer) { command_writer_ = writer; }
   // Random per process start, < 2^52 (exact as a double): tells a restarted process apart.
   std::uint64_t instance() const { return instance_; }
   // Waits (bounded) until every matched reader acknowledged the statuses: call before exiting, so
@@ -34,6 +37,7 @@ class StatusPublisher {
   std::chrono::steady_clock::time_point started_;
   double startup_s_ = 0.0;
   std::uint64_t instance_ = 0;
+  WriterGuid command_writer_{};
 };
 
 // Takes the next sample with valid data; false when none is left. Samples without data (an

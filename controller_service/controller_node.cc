@@ -94,6 +94,7 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
     }
     command_writer_ = p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
                                 command_qos, dds::joint_partition(options.joint));
+    own_writer_ = dds::writer_guid(command_writer_);
     checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
                                    dds::durable_writer_qos());
     fdds::Topic* store_topic = p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic);
@@ -131,8 +132,12 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
     if (listening) listened.push_back(state_reader_);
     {
       const dds::ListeningScope scope(listener_, *this, listened);
+      // READY with the command writer's GUID: the claim the supervisor accepts (or not) in the
+      // ownership handshake; the plant's states then name the writer that owns the joint.
+      status_.set_command_writer(own_writer_);
       status_.publish(msg::PARTICIPANT_READY, run_id_);
-      spdlog::info("{}: ready ({})", status_.name(), controller_->name());
+      spdlog::info("{}: ready ({}, command writer {})", status_.name(), controller_->name(),
+                   guid_text(own_writer_));
       while (true) {
         if (listening) {
           std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -179,10 +184,27 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
       // Another run's or joint's; or a state sent again (the plant re-sends to a rejoining
       // controller) or older than the resume point: answered already.
       if (!responder_.wants(state_)) continue;
+      // A state that names another writer as the joint's owner: this process is not (or not
+      // yet: a restarted controller before the supervisor hands the joint over) its controller.
+      if (state_.owner() != own_writer_) {
+        note_owner(state_.owner());
+        continue;
+      }
       last_state_ = std::chrono::steady_clock::now();
       if (steps() == 0) status_.publish(msg::PARTICIPANT_RUNNING, run_id_);  // once
       answer(state_);
     }
+  }
+
+  // Said once per owner seen, not per state (this runs on the receive thread).
+  void note_owner(const WriterGuid& owner) {
+    if (owner == last_foreign_owner_) return;
+    last_foreign_owner_ = owner;
+    spdlog::info(
+        "{}: joint {} is owned by writer {}, not this one ({}): waiting for the "
+        "supervisor to hand it over",
+        status_.name(), options_.joint, is_null(owner) ? "(none)" : guid_text(owner),
+        guid_text(own_writer_));
   }
 
   std::uint64_t steps() const { return responder_.steps(); }
@@ -291,6 +313,8 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
   fdds::DataReader* status_reader_ = nullptr;
   std::unique_ptr<dds::StatusWatch> status_watch_;
   fdds::DataWriter* command_writer_ = nullptr;
+  WriterGuid own_writer_{};          // command_writer_'s GUID: this process's claim
+  WriterGuid last_foreign_owner_{};  // the last other owner a state named (said once)
   fdds::DataWriter* checkpoint_writer_ = nullptr;
   fdds::DataReader* store_reader_ = nullptr;
   msg::PlantState plant_state_;

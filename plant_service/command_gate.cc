@@ -49,18 +49,34 @@ Rejection CommandGate::check(std::uint64_t run_id, int joint, std::uint64_t step
     r = Rejection::kFuture;
   } else if (freerun_ ? applied_[j] && step < last_step_[j] : step < k) {
     r = Rejection::kStale;
-  } else if ((owned_[j] && owner_[j] != writer) || (channel_joint != 0 && joint != channel_joint)) {
+  } else if (!owned_[j] || owner_[j] != writer || (channel_joint != 0 && joint != channel_joint)) {
     r = Rejection::kForeignWriter;
   }
   if (r != Rejection::kNone) {
     ++counts_[static_cast<std::size_t>(r)];
     return r;
   }
-  owned_[j] = true;
-  owner_[j] = writer;
   applied_[j] = true;
   last_step_[j] = step;
   return r;
+}
+
+void CommandGate::assign(int joint, std::uint64_t writer) {
+  if (joint < 1 || joint > joints_) return;
+  const auto j = static_cast<std::size_t>(joint - 1);
+  owned_[j] = true;
+  owner_[j] = writer;
+}
+
+void CommandGate::unassign(int joint) {
+  if (joint >= 1 && joint <= joints_) owned_[static_cast<std::size_t>(joint - 1)] = false;
+}
+
+std::optional<std::uint64_t> CommandGate::owner(int joint) const {
+  if (joint < 1 || joint > joints_) return std::nullopt;
+  const auto j = static_cast<std::size_t>(joint - 1);
+  if (!owned_[j]) return std::nullopt;
+  return owner_[j];
 }
 
 std::uint64_t CommandGate::total() const {

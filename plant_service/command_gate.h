@@ -6,9 +6,10 @@
 // A command is applied only if it is of this run, for a joint 1..n, finite, within the torque
 // limit (the scenario's, else kHardTorqueLimit), for the right step (lockstep: the step the plant
 // waits for; freerun: not newer than the plant's step, not older than the joint's last applied
-// one), and from the writer that owns the joint: the writer of the joint's first accepted
-// command owns it until the joint is declared lost (release(); the equivalent of EXCLUSIVE
-// ownership).
+// one), and from the writer that owns the joint: the one the supervisor named in the ownership
+// handshake (assign(); docs/faults.md, "Ownership"). A joint nobody was assigned accepts nothing;
+// a lost joint stays its owner's (its controller may come back) until the supervisor assigns it
+// to a restarted controller's writer.
 #pragma once
 
 #include <array>
@@ -40,15 +41,20 @@ class CommandGate {
   CommandGate(int joints, std::uint64_t run_id, std::optional<double> torque_limit, bool freerun);
 
   // Checks a command (joint 1-based, as on the wire) against plant step k. On acceptance the
-  // writer becomes (or stays) the joint's owner and the step its last applied one.
+  // step becomes the joint's last applied one.
   // `channel_joint`: the joint whose partition it came in (0: any); another joint's command
   // there is a foreign writer's.
   Rejection check(std::uint64_t run_id, int joint, std::uint64_t step, double torque,
                   std::uint64_t writer, std::uint64_t k, int channel_joint = 0);
 
-  // Joint `joint` (1-based) lost its controller: the next valid writer may own it (the writer of
-  // a restarted controller), as EXCLUSIVE ownership passes on when the owner's liveliness lapses.
-  void release(int joint) { owned_[static_cast<std::size_t>(joint - 1)] = false; }
+  // From now on joint `joint` (1-based; others ignored) is owned by `writer` (the id of the
+  // writer GUID the handshake named: writer_id in common/writer_guid.h): every other writer's
+  // command for it is refused as foreign_writer.
+  void assign(int joint, std::uint64_t writer);
+  // The joint has no owner again (nothing of it passes).
+  void unassign(int joint);
+  // The joint's owner, if assigned.
+  std::optional<std::uint64_t> owner(int joint) const;
 
   std::uint64_t count(Rejection r) const { return counts_[static_cast<std::size_t>(r)]; }
   std::uint64_t total() const;

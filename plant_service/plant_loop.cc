@@ -55,6 +55,14 @@ void PlantLoop::fill_joint_state(int i, std::uint64_t k, msg::JointState& out) c
   out.q(q_meas_[i]);
   out.qdot(qdot_meas_[i]);
   out.torque_applied(k == 0 ? 0.0 : tau_[i]);
+  out.owner(owners_[static_cast<std::size_t>(i)]);
+}
+
+bool PlantLoop::assign_owner(int i, const WriterGuid& writer) {
+  if (i < 0 || i >= n_) return false;
+  owners_[static_cast<std::size_t>(i)] = writer;
+  gate_.assign(i + 1, writer_id(writer));
+  return hold_.mode(i) == JointMode::kLost;
 }
 
 void PlantLoop::fill_state(std::uint64_t k, msg::PlantState& out) const {
@@ -95,9 +103,6 @@ Rejection PlantLoop::offer(const msg::JointCommand& c, std::uint64_t writer, std
 
 std::uint32_t PlantLoop::advance(std::uint64_t k) {
   const std::uint32_t changed = hold_.apply(k, plant_.state().qdot, tau_);
-  for (int i = 0; i < n_; ++i) {
-    if ((changed & (1u << i)) && hold_.mode(i) == JointMode::kLost) gate_.release(i + 1);
-  }
   plant_.step(tau_);
   return changed;
 }

@@ -10,12 +10,14 @@
 // 1) (out of bounds: the run stops, with state k + 1 the last one out).
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
 #include "common/joint_vector.h"
+#include "common/writer_guid.h"
 #include "idl/armloop.h"
 #include "plant_service/command_gate.h"
 #include "plant_service/divergence.h"
@@ -51,6 +53,10 @@ class PlantLoop {
 
   // A payload event (ScenarioEvent EVENT_PAYLOAD_MASS of this run): kept until its step.
   void schedule_payload(std::uint64_t event_id, std::uint64_t step, double kg);
+  // The ownership handshake's decision (ScenarioEvent EVENT_JOINT_OWNER, docs/faults.md): from
+  // now on joint i (0-based) takes commands from `writer` only, and its JointState names it.
+  // Returns true if the joint is lost (the caller lets a lockstep barrier wait for it again).
+  bool assign_owner(int i, const WriterGuid& writer);
   // Applies the payload events due at step k, late ones at once; `note(const EventNote&)` is
   // called for each late or refused one (the node warns).
   template <typename Note>
@@ -71,8 +77,8 @@ class PlantLoop {
   Rejection offer(const msg::JointCommand& c, std::uint64_t writer, std::uint64_t k, int channel,
                   double latency_us);
 
-  // Safe hold and the RK4 step over [t_k, t_k+1); a joint that is lost now passes to its next
-  // controller (the gate releases it). Returns the joints whose mode changed (SafeHold::mode).
+  // Safe hold and the RK4 step over [t_k, t_k+1). Returns the joints whose mode changed
+  // (SafeHold::mode). A lost joint stays its owner's until the handshake names another.
   std::uint32_t advance(std::uint64_t k);
   // The arm's state now (state k, after advance(k − 1)) out of the divergence bounds: the run
   // must stop at once (docs/faults.md, "Verdicts").
@@ -106,7 +112,8 @@ class PlantLoop {
   LockstepBarrier barrier_;
   LoopStatisticsAccumulator stats_;
   CommandGate gate_;
-  std::vector<Pending> pending_;  // in arrival order
+  std::vector<Pending> pending_;                 // in arrival order
+  std::array<WriterGuid, kMaxJoints> owners_{};  // each joint's owner, as its JointState names it
   JointVector q_meas_, qdot_meas_, tau_;
   DivergenceBounds divergence_bounds_;
 };

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <optional>
 #include <random>
 #include <string>
@@ -127,8 +126,28 @@ class PlantRun {
       if (e.kind() == msg::EVENT_PAYLOAD_MASS) {
         loop_.schedule_payload(e.event_id(), e.effective_step(), e.value());
       }
+      if (e.kind() == msg::EVENT_JOINT_OWNER) take_owner(e);
     }
     return started_;
+  }
+
+  // The supervisor's decision in the ownership handshake (docs/faults.md, "Ownership"): joint
+  // e.joint() takes commands from e.writer() only, from now on. A lost joint handed to a
+  // restarted controller is waited for again in lockstep (the barrier's rejoin).
+  void take_owner(const msg::ScenarioEvent& e) {
+    const int j = e.joint() - 1;
+    if (j < 0 || j >= n_) {
+      spdlog::warn("plant: owner event {} names joint {} of {}: ignored", e.event_id(), e.joint(),
+                   n_);
+      return;
+    }
+    owners_assigned_ |= 1u << j;
+    const bool lost = loop_.assign_owner(j, e.writer());
+    if (started_) {
+      spdlog::info("plant: step {}: joint {} handed to writer {} (controller instance {:.0f})", k_,
+                   j + 1, guid_text(e.writer()), e.value());
+    }
+    if (lost && !freerun_) loop_.barrier().rejoin(j);
   }
 
   // The supervisor's events, and those due at step k_ applied.
@@ -190,9 +209,9 @@ class PlantRun {
   // Safe hold and the RK4 step (plant_loop.h), logged when a joint changes mode.
   void advance() { log_mode_changes(loop_.hold(), loop_.advance(k_), k_, own_.safe_hold); }
 
-  // Status of the others: the supervisor gone ends the run (nothing would record it); a lost
-  // joint's controller that reports READY again is rejoining (lockstep waits for it). Returns
-  // why the run must end, or "".
+  // Status of the others: the supervisor gone or failed ends the run (nothing would record it).
+  // (A restarted controller rejoins through the ownership handshake: take_owner.) Returns why
+  // the run must end, or "".
   std::string watch_peers() {
     // The recorder's PlantState reader gone (unmatched: its participant's lease ran out) is the
     // supervisor gone as well, whichever of the two Fast DDS reports first.
@@ -210,14 +229,6 @@ class PlantRun {
       }
       if (peer_.run_id() != run_id_) continue;
       const std::string who = peer_.participant().to_string();
-      if (who.rfind("controller-", 0) == 0 && peer_.state() == msg::PARTICIPANT_READY) {
-        const int j = std::atoi(who.c_str() + 11) - 1;
-        if (j >= 0 && j < n_ && loop_.hold().mode(j) == JointMode::kLost) {
-          loop_.barrier().rejoin(j);
-          spdlog::info("plant: step {}: controller of joint {} is back (pid {})", k_, j + 1,
-                       peer_.pid());
-        }
-      }
       if (who == "supervisor" && peer_.state() == msg::PARTICIPANT_FAILED) {
         return "the supervisor failed: " + peer_.message().to_string();
       }
@@ -286,6 +297,7 @@ class PlantRun {
   dds::StatusWatch::Gone gone_;
   bool started_ = false;
   bool joined_late_ = false;
+  std::uint32_t owners_assigned_ = 0;  // bit j: joint j + 1 has an owner (the handshake)
   std::uint64_t k_ = 0;
   std::int64_t published_ns_ = 0;
   std::optional<Divergence> divergence_;  // the state that stopped the run
@@ -448,6 +460,10 @@ int PlantRun::run() {
     spdlog::error("plant: {}", why);
     status_.publish(msg::PARTICIPANT_FAILED, 0, 0, why);
     return 1;
+  }
+  if (const std::uint32_t all = (1u << n_) - 1; (owners_assigned_ & all) != all) {
+    return fail("the run started without an owner for joint " + joints_of(all & ~owners_assigned_) +
+                " (the supervisor names each joint's command writer before the start)");
   }
   status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
   const int rc = freerun_ ? loop_freerun() : LockstepDriver(*this, listener_).run();

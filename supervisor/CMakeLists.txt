@@ -36,8 +36,8 @@ install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_tabl
 
 # The supervisor as a DDS participant: publishes the scenario and events, records every step.
 armloop_library(supervisor_dds
-  SOURCES supervisor_node.cc supervisor_endpoints.cc peer_table.cc
-  HEADERS supervisor_node.h supervisor_endpoints.h peer_table.h
+  SOURCES supervisor_node.cc supervisor_endpoints.cc peer_table.cc joint_owners.cc
+  HEADERS supervisor_node.h supervisor_endpoints.h peer_table.h joint_owners.h
   PUBLIC_DEPS supervisor_io armloop::dds_runtime
   PRIVATE_DEPS spdlog::spdlog)
 

@@ -65,6 +65,8 @@ std::string event_kind(msg::EventKind k) {
       return "run_stop";
     case msg::EVENT_FAULT:
       return "fault";
+    case msg::EVENT_JOINT_OWNER:
+      return "joint_owner";
     case msg::EVENT_NONE:
       break;
   }
@@ -110,6 +112,8 @@ std::string format(const msg::ScenarioEvent& e) {
   std::snprintf(b, sizeof b, "event %" PRIu64 " run %s %s at step %u value %.6g joint %u",
                 e.event_id(), hex(e.run_id()).c_str(), event_kind(e.kind()).c_str(),
                 e.effective_step(), e.value(), e.joint());
+  if (e.kind() == msg::EVENT_JOINT_OWNER)
+    return b + std::string(" writer ") + guid_text(e.writer());
   return b;
 }
 std::string format(const msg::LoopStatistics& s) {

@@ -55,8 +55,8 @@ void StepRecorder::take_state(const msg::PlantState& s) {
     // State k reports the torque the plant applied over step k − 1.
     if (k > 0) rows_[slot(k - 1, j)].u = s.torque_prev()[u];
     last_command_steps_[slot(k, j)] = s.last_command_step()[u];
-    // As the plant does: a lost joint's next writer may own it.
-    if (s.lost_mask() & (1u << j)) gate_.release(j + 1);
+    // A lost joint may pass to another writer (a restarted controller the handshake named).
+    if (s.lost_mask() & (1u << j)) reassignable_ |= 1u << j;
   }
 }
 
@@ -64,11 +64,20 @@ void StepRecorder::take_command(const msg::JointCommand& c, std::uint64_t writer
   if (released_) return;
   const int j = c.joint() - 1;
   if (c.step() >= spec_.steps) return;
+  // The owner: the node hands over only the commands of the writer the ownership handshake named
+  // (supervisor_endpoints.cc), so the first one for a joint, or the first after a state reported
+  // it lost, is the owner's; the gate replays the rest of the plant's checks.
+  // A refused command makes no one the owner.
+  const bool claimable = j >= 0 && j < n_ && (!gate_.owner(j + 1) || (reassignable_ & (1u << j)));
+  const std::optional<std::uint64_t> before = claimable ? gate_.owner(j + 1) : std::nullopt;
+  if (claimable) gate_.assign(j + 1, writer_id);
   // The plant's gate (free-run, at the last step: any step so far, from the joint's owner).
   if (gate_.check(c.run_id(), c.joint(), c.step(), c.torque(), writer_id, spec_.steps) !=
       plant::Rejection::kNone) {
+    if (claimable) before ? gate_.assign(j + 1, *before) : gate_.unassign(j + 1);
     return;
   }
+  if (claimable) reassignable_ &= ~(1u << j);
   command_torques_[slot(c.step(), j)] = c.torque();
   steps_[c.step()].command_mask |= 1u << j;
   // What the controller computed for it (the record's columns).

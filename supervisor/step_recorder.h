@@ -8,8 +8,9 @@
 //     and q_meas, q̇_meas and row k − 1's applied torque u (torque_prev); command k gives row k's
 //     diagnostics (StepDiagnostics). Nothing is kept twice (docs/performance.md: footprint);
 //   - the plant's command gate (plant_service/command_gate.h), replayed so that the record holds
-//     what the plant could apply: the joint owner's commands only, a joint passing to its next
-//     writer once a state reports it lost;
+//     what the plant could apply: the joint owner's commands only (the node hands over only the
+//     owners' commands: the ownership handshake), a joint passing to its next writer once a state
+//     reports it lost;
 //   - which steps are complete (state k and every joint's command k), and which commands are
 //     excused because the plant held the joint (a state within loss_after_steps + 2 after k
 //     reports it in safe hold);
@@ -121,7 +122,8 @@ class StepRecorder {
   std::optional<plant::Divergence> divergence_;  // the earliest state out of bounds
   std::uint64_t recorded_ = 0;                   // steps 0..recorded_−1 are complete
   bool final_state_ = false;
-  bool released_ = false;  // take_record ran: the samples are gone
+  std::uint32_t reassignable_ = 0;  // bit j: joint j + 1 reported lost since its owner was set
+  bool released_ = false;           // take_record ran: the samples are gone
 };
 
 }  // namespace armloop::supervisor

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/dds_topics.h"
+#include "common/joint_vector.h"
 
 namespace armloop::supervisor {
 
@@ -42,16 +43,37 @@ void SupervisorEndpoints::write_event(msg::EventKind kind, std::uint64_t step, d
   event_writer_->write(&e);
 }
 
-bool SupervisorEndpoints::drain(StepRecorder& recorder) {
+void SupervisorEndpoints::write_owner(const JointOwners::Assignment& a, std::uint64_t step) {
+  msg::ScenarioEvent e;
+  e.run_id(run_id_);
+  e.event_id(++event_id_);
+  e.kind(msg::EVENT_JOINT_OWNER);
+  e.effective_step(static_cast<std::uint32_t>(step));
+  e.value(static_cast<double>(a.claim.instance));
+  e.joint(static_cast<std::uint16_t>(a.joint + 1));
+  e.writer(a.claim.writer);
+  event_writer_->write(&e);
+}
+
+bool SupervisorEndpoints::drain(StepRecorder& recorder, JointOwners& owners) {
   bool any = false;
   while (dds::take_valid(state_reader_, state_)) {
     any = true;
+    if (state_.run_id() == run_id_) owners.set_lost_mask(state_.lost_mask());
     recorder.take_state(state_);
   }
   fdds::SampleInfo info;
   while (command_reader_->take_next_sample(&command_, &info) == ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data) continue;
     any = true;
+    // Another writer's command for one of this run's joints: named (the verdict lists it), and
+    // not recorded (the plant's gate refuses it as well). The rest goes through the recorder's
+    // replay of the plant's gate, which counts nothing: the plant's counts are the run's.
+    const int j = command_.joint() - 1;
+    if (command_.run_id() == run_id_ && j >= 0 && j < n_ &&
+        !owners.note_command(j, dds::writer_guid(info.publication_handle))) {
+      continue;
+    }
     recorder.take_command(command_, dds::writer_id(info.publication_handle));
   }
   msg::LoopStatistics st;
@@ -74,13 +96,30 @@ void SupervisorEndpoints::take_checkpoints() {
   }
 }
 
-void SupervisorEndpoints::poll_status(PeerTable& peers) {
+void SupervisorEndpoints::poll_status(PeerTable& peers, JointOwners& owners) {
   msg::ParticipantStatus s;
   dds::StatusWatch::Gone gone;
+  // "controller-i" -> i - 1, or -1.
+  const auto joint_of = [](const std::string& name) {
+    if (name.rfind("controller-", 0) != 0) return -1;
+    int j = 0;
+    for (std::size_t i = 11; i < name.size(); ++i) {
+      if (name[i] < '0' || name[i] > '9' || j > kMaxJoints) return -1;
+      j = 10 * j + (name[i] - '0');
+    }
+    return j - 1;
+  };
   while (status_watch_->next(s, gone)) {
     if (!gone.empty()) {
       peers.gone(gone.name, gone.instance);
-    } else if (!peers.take(s)) {  // a second plant: the run's is known by then
+      owners.gone(joint_of(gone.name), gone.instance);
+      continue;
+    }
+    if (s.run_id() == run_id_ && s.state() == msg::PARTICIPANT_READY) {
+      owners.claim(joint_of(s.participant().to_string()),
+                   {s.instance(), s.command_writer(), s.pid(), s.host().to_string()});
+    }
+    if (!peers.take(s)) {  // a second plant: the run's is known by then
       const msg::ParticipantStatus* plant = peers.last(0);
       spdlog::warn("supervisor: a second plant process (pid {}) showed up; the run keeps pid {}",
                    s.pid(), plant != nullptr ? plant->pid() : 0u);

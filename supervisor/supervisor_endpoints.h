@@ -13,6 +13,7 @@
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
 #include "idl/armloopPubSubTypes.h"
+#include "supervisor/joint_owners.h"
 #include "supervisor/peer_table.h"
 #include "supervisor/step_recorder.h"
 
@@ -27,13 +28,17 @@ class SupervisorEndpoints {
   void write_scenario(msg::RunScenario& s);
   // Event `kind` for `step` (the next event id, this run).
   void write_event(msg::EventKind kind, std::uint64_t step, double value);
+  // EVENT_JOINT_OWNER: joint a.joint + 1 owned by a.claim's writer from `step` on.
+  void write_owner(const JointOwners::Assignment& a, std::uint64_t step);
 
-  // Every sample received since the last call into the recorder: states, then commands (with
-  // their writer's id: the recorder replays the plant's gate), then the plant's statistics, then
-  // checkpoints (kept, served again). True if a state or command arrived.
-  bool drain(StepRecorder& recorder);
-  // Every status sample and departure into the peer table (a second plant process is warned of).
-  void poll_status(PeerTable& peers);
+  // Every sample received since the last call into the recorder: states (their lost mask to the
+  // owners), then commands — the owners' only (with their writer's id: the recorder replays the
+  // plant's gate); every other writer's counted and named by `owners` —, then the plant's
+  // statistics, then checkpoints (kept, served again). True if a state or command arrived.
+  bool drain(StepRecorder& recorder, JointOwners& owners);
+  // Every status sample and departure into the peer table (a second plant process is warned of),
+  // and the controllers' claims and departures into `owners`.
+  void poll_status(PeerTable& peers, JointOwners& owners);
   // Each joint's latest checkpoint text received (0-based joint), kept after its controller went.
   const std::map<int, std::string>& checkpoints() const { return checkpoints_; }
   void take_checkpoints();

@@ -47,7 +47,8 @@ class SupervisorRun {
         status_(p_, "supervisor"),
         run_id_(new_run_id()),
         io_(p_, run_id_, n_),
-        peers_(n_, run_id_) {
+        peers_(n_, run_id_),
+        owners_(n_) {
     RecorderSpec spec;
     spec.steps = cfg_.steps;
     spec.joints = n_;
@@ -102,18 +103,34 @@ class SupervisorRun {
     io_.write_event(kind, step, value);
   }
 
-  // The scenario's events, each with its effective step, then the start (same writer, reliable,
-  // in order: the plant holds every event before it sees the start).
+  // The scenario's events, each with its effective step, each joint's owner (the ownership
+  // handshake: the controller whose READY was accepted), then the start (same writer, reliable,
+  // in order: the plant holds every event and every owner before it sees the start).
   void publish_events() {
     for (const EventSpec& e : cfg_.plant.events) {
       publish_event(msg::EVENT_PAYLOAD_MASS, e.step, e.value);
       events_.push_back({e.step, static_cast<double>(e.step) * cfg_.dt(), "payload", e.value, 0});
     }
+    for (const JointOwners::Assignment& a : owners_.start()) {
+      io_.write_owner(a, 0);
+      spdlog::debug("supervisor: joint {} owned by controller instance {} (pid {}), writer {}",
+                    a.joint + 1, a.claim.instance, a.claim.pid, guid_text(a.claim.writer));
+    }
     // The plant it starts with: a plant process started again later refuses to join.
     publish_event(msg::EVENT_RUN_START, 0, static_cast<double>(peers_.start_run()));
   }
 
-  void poll_status() { io_.poll_status(peers_); }
+  void poll_status() { io_.poll_status(peers_, owners_); }
+
+  // A restarted controller's claim, accepted once its joint's owner is gone or the joint lost:
+  // the joint is handed to it (the plant and the recorder follow the event).
+  void hand_over(std::uint64_t step) {
+    for (const JointOwners::Assignment& a : owners_.accept_pending()) {
+      io_.write_owner(a, step);
+      spdlog::info("supervisor: step {}: joint {} handed to controller instance {} (pid {} on {})",
+                   step, a.joint + 1, a.claim.instance, a.claim.pid, a.claim.host);
+    }
+  }
 
   std::string peer_problem() const { return peers_.problem(cfg_.plant.tolerates_loss()); }
 
@@ -121,7 +138,7 @@ class SupervisorRun {
     const bool ok = dds::wait_until(
         [&] {
           poll_status();
-          return !peer_problem().empty() || peers_.all_ready();
+          return !peer_problem().empty() || (peers_.all_ready() && owners_.all_claimed());
         },
         [] { return stop_requested(); }, o_.ready_timeout);
     why = peer_problem();
@@ -136,7 +153,7 @@ class SupervisorRun {
     return false;
   }
 
-  bool drain() { return io_.drain(*recorder_); }
+  bool drain() { return io_.drain(*recorder_, owners_); }
 
   // Receives until the plant is done and every sample is in (or the run failed).
   bool record(std::string& why) {
@@ -151,6 +168,7 @@ class SupervisorRun {
       if (drain()) last_sample = Clock::now();
       poll_status();
       const std::uint64_t recorded = recorder_->advance();
+      hand_over(recorded);
       progress.reached(recorded);
       const bool plant_done = peers_.plant_done();
       // Every step and state N; or, when a state was out of bounds, every step before it (the
@@ -216,6 +234,7 @@ class SupervisorRun {
     const std::uint32_t recorded = static_cast<std::uint32_t>(rec.steps.size());
     RunEnd end;
     end.failure = failure;
+    end.ownership = owners_.problems();
     end.interrupted = stop_requested();
     if (end.failure.empty() && !rec.divergence && rec.steps.size() < cfg_.steps) {
       end.failure = "the record ends at step " + std::to_string(rec.steps.size()) + " of " +
@@ -279,6 +298,7 @@ class SupervisorRun {
   std::uint64_t run_id_ = 0;
   SupervisorEndpoints io_;
   PeerTable peers_;                         // the plant's and the controllers' status
+  JointOwners owners_;                      // who owns each joint (the ownership handshake)
   std::unique_ptr<StepRecorder> recorder_;  // samples -> the record's rows
   std::vector<EventRow> events_;            // the scenario's, as published
 };

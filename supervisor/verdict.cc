@@ -140,6 +140,12 @@ Verdict judge_run(const RunConfig& cfg, const RunRecord& record, const RunMetric
       degraded = true;
     }
   }
+  // Another writer for an owned joint, a claim never accepted: never excused (a second voice
+  // for a joint is what ownership is there to catch), whatever allow_refused_commands says.
+  for (const std::string& o : end.ownership) {
+    v.problems.push_back(o);
+    degraded = true;
+  }
   if (timing.loop && !record.steps.empty()) {
     const double share =
         static_cast<double>(timing.loop->missed_deadlines) / static_cast<double>(cfg.steps);

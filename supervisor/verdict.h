@@ -36,6 +36,9 @@ int verdict_exit_code(VerdictStatus s);
 struct RunEnd {
   std::string failure;       // why it ended before its last step; "" if it did not
   bool interrupted = false;  // stopped by the operator (or recovered after a kill)
+  // The ownership handshake's findings (supervisor/joint_owners.h): writers that sent commands
+  // for a joint they do not own, claims never accepted. Each makes the run degraded.
+  std::vector<std::string> ownership;
 };
 
 // One declared expectation, checked.

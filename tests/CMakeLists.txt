@@ -82,6 +82,8 @@ armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
+armloop_test(joint_owners_test SOURCES supervisor/joint_owners_test.cc
+             DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(shm_cleanup_test SOURCES supervisor/shm_cleanup_test.cc
              DEPS armloop::supervisor_shm LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
@@ -224,6 +226,15 @@ set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_l
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
 # record is the in-process one), each counted under its reason.
 add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93)
+# An outside participant of the test's own (Fast DDS's API and defaults, the wire types only:
+# tests/outside) present before a lockstep run answers joint 1's states first: it never owns the
+# joint (the record is the in-process one) and the verdict names its writer's GUID.
+add_executable(outside_participant outside/outside_participant.cc)
+target_link_libraries(outside_participant PRIVATE armloop::dds_types)
+armloop_warnings(outside_participant)
+add_test(NAME distributed_outside_first COMMAND ${distributed_test} outside_first 79)
+set_tests_properties(distributed_outside_first PROPERTIES LABELS "distributed;faults" TIMEOUT 180
+                     RUN_SERIAL TRUE)
 set_tests_properties(distributed_adversarial PROPERTIES LABELS "distributed;faults" TIMEOUT 240
                      RUN_SERIAL TRUE)
 set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)

@@ -1,5 +1,6 @@
 // The plant's side of a run without DDS: the same arm as a plain Plant when every joint answers,
-// the gate in front of it, events at their step, a lost joint passing to its next controller.
+// the gate in front of it (the owners the handshake named, no one else), events at their step, a
+// lost joint passing to the restarted controller the handshake names.
 #include "plant_service/plant_loop.h"
 
 #include <gtest/gtest.h>
@@ -33,10 +34,23 @@ msg::JointCommand command(int joint, std::uint64_t step, double torque) {
   return c;
 }
 
+// A writer GUID of the test's (its last byte `b`) and the id the gate compares.
+WriterGuid guid(std::uint8_t b) {
+  WriterGuid g{};
+  g[0] = 1;
+  g[15] = b;
+  return g;
+}
+std::uint64_t id(std::uint8_t b) { return writer_id(guid(b)); }
+
+// Joint 1 owned by writer 7, joint 2 by writer 8 (the handshake done).
 PlantLoop lockstep(const TwoLinkRun& r) {
-  return PlantLoop(
+  PlantLoop loop(
       r.basics, r.own, kRun, false,
       lockstep_clock(2, std::chrono::milliseconds(100), std::chrono::milliseconds(5000), r.own));
+  EXPECT_FALSE(loop.assign_owner(0, guid(7)));
+  EXPECT_FALSE(loop.assign_owner(1, guid(8)));
+  return loop;
 }
 
 TEST(PlantLoopTest, StepsTheArmAsAPlainPlantWhenEveryJointAnswers) {
@@ -48,9 +62,9 @@ TEST(PlantLoopTest, StepsTheArmAsAPlainPlantWhenEveryJointAnswers) {
     loop.measure();
     loop.barrier().begin_step(k, loop.hold().lost_mask(), t0);
     const double u1 = 10.0 + static_cast<double>(k), u2 = -3.0;
-    EXPECT_EQ(loop.offer(command(1, k, u1), 7, k, 1, 5.0), Rejection::kNone);
+    EXPECT_EQ(loop.offer(command(1, k, u1), id(7), k, 1, 5.0), Rejection::kNone);
     EXPECT_FALSE(loop.barrier().complete());
-    EXPECT_EQ(loop.offer(command(2, k, u2), 8, k, 2, 5.0), Rejection::kNone);
+    EXPECT_EQ(loop.offer(command(2, k, u2), id(8), k, 2, 5.0), Rejection::kNone);
     ASSERT_TRUE(loop.barrier().complete());
     loop.barrier().finish_step();
     EXPECT_EQ(loop.advance(k), 0u);
@@ -70,6 +84,20 @@ TEST(PlantLoopTest, StepsTheArmAsAPlainPlantWhenEveryJointAnswers) {
   loop.fill_joint_state(1, 20, j);
   EXPECT_EQ(j.joint(), 2);
   EXPECT_EQ(j.run_id(), kRun);
+  EXPECT_EQ(j.owner(), guid(8));  // the owner it names: its controller answers
+}
+
+TEST(PlantLoopTest, NoCommandMovesTheArmBeforeTheHandshakeNamedItsOwner) {
+  const TwoLinkRun r;
+  PlantLoop loop(
+      r.basics, r.own, kRun, false,
+      lockstep_clock(2, std::chrono::milliseconds(100), std::chrono::milliseconds(5000), r.own));
+  loop.barrier().begin_step(0, 0, {});
+  EXPECT_EQ(loop.offer(command(1, 0, 1.0), id(7), 0, 1, 1.0), Rejection::kForeignWriter);
+  EXPECT_FALSE(loop.barrier().complete());
+  msg::JointState j;
+  loop.fill_joint_state(0, 0, j);
+  EXPECT_TRUE(is_null(j.owner()));
 }
 
 TEST(PlantLoopTest, StateZeroCarriesNoTorqueAndNoMasks) {
@@ -89,13 +117,13 @@ TEST(PlantLoopTest, TheGateStandsInFrontOfTheArmAndItsCountsGoOnTheWire) {
   const TwoLinkRun r;
   PlantLoop loop = lockstep(r);
   loop.barrier().begin_step(0, 0, {});
-  EXPECT_EQ(loop.offer(command(1, 0, 1.0), 7, 0, 1, 1.0), Rejection::kNone);
+  EXPECT_EQ(loop.offer(command(1, 0, 1.0), id(7), 0, 1, 1.0), Rejection::kNone);
   // Another writer for the owned joint, a wrong run, a future step: refused, not an answer.
-  EXPECT_EQ(loop.offer(command(1, 0, 2.0), 99, 0, 1, 1.0), Rejection::kForeignWriter);
+  EXPECT_EQ(loop.offer(command(1, 0, 2.0), id(99), 0, 1, 1.0), Rejection::kForeignWriter);
   msg::JointCommand other = command(2, 0, 1.0);
   other.run_id(1);
-  EXPECT_EQ(loop.offer(other, 8, 0, 2, 1.0), Rejection::kWrongRun);
-  EXPECT_EQ(loop.offer(command(2, 5, 1.0), 8, 0, 2, 1.0), Rejection::kFuture);
+  EXPECT_EQ(loop.offer(other, id(8), 0, 2, 1.0), Rejection::kWrongRun);
+  EXPECT_EQ(loop.offer(command(2, 5, 1.0), id(8), 0, 2, 1.0), Rejection::kFuture);
   EXPECT_FALSE(loop.barrier().complete());
   const msg::LoopStatistics s = loop.statistics(true);
   EXPECT_EQ(s.participant(), "plant-run");
@@ -111,20 +139,24 @@ TEST(PlantLoopTest, TheGateStandsInFrontOfTheArmAndItsCountsGoOnTheWire) {
   EXPECT_EQ(named.back().second, 1u);
 }
 
-TEST(PlantLoopTest, ALostJointPassesToItsNextController) {
+TEST(PlantLoopTest, ALostJointPassesToTheControllerTheHandshakeNamesNext) {
   const TwoLinkRun r;
   PlantLoop loop = lockstep(r);
   loop.barrier().begin_step(0, 0, {});
-  loop.offer(command(1, 0, 1.0), 7, 0, 1, 1.0);
-  loop.offer(command(2, 0, 1.0), 8, 0, 2, 1.0);
+  loop.offer(command(1, 0, 1.0), id(7), 0, 1, 1.0);
+  loop.offer(command(2, 0, 1.0), id(8), 0, 2, 1.0);
   loop.advance(0);
   loop.hold().lose(1, 1);
   EXPECT_NE(loop.advance(1) & 2u, 0u);  // joint 2 changed mode: lost
   EXPECT_EQ(loop.hold().mode(1), JointMode::kLost);
-  // Its restarted controller writes with a new writer id: accepted now.
-  EXPECT_EQ(loop.offer(command(2, 2, 1.0), 80, 2, 2, 1.0), Rejection::kNone);
+  // Its restarted controller writes with a new writer id: refused until the handshake names it.
+  EXPECT_EQ(loop.offer(command(2, 2, 1.0), id(80), 2, 2, 1.0), Rejection::kForeignWriter);
+  EXPECT_TRUE(loop.assign_owner(1, guid(80)));  // true: the joint is lost (rejoin)
+  EXPECT_EQ(loop.offer(command(2, 2, 1.0), id(80), 2, 2, 1.0), Rejection::kNone);
+  EXPECT_EQ(loop.offer(command(2, 2, 1.0), id(8), 2, 2, 1.0), Rejection::kForeignWriter);
   // Joint 1 is still owned by its writer.
-  EXPECT_EQ(loop.offer(command(1, 2, 1.0), 70, 2, 1, 1.0), Rejection::kForeignWriter);
+  EXPECT_EQ(loop.offer(command(1, 2, 1.0), id(70), 2, 1, 1.0), Rejection::kForeignWriter);
+  EXPECT_EQ(loop.offer(command(1, 2, 1.0), id(7), 2, 1, 1.0), Rejection::kNone);
 }
 
 TEST(PlantLoopTest, PayloadEventsApplyAtTheirStepLateOnesAtOnce) {

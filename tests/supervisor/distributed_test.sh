@@ -17,6 +17,10 @@
 #                                lockstep stop at the same state out of bounds with the same record,
 #                                free-run stops too; every mode exits 3 with verdict diverged,
 #                                naming joint, step and value
+#   outside_first DOMAIN         an outside participant (tests/outside) up before a lockstep run
+#                                answers joint 1's states first: it never owns the joint (the
+#                                record is the in-process one), the verdict is degraded and names
+#                                its writer's GUID with the count of its commands
 #   adversarial DOMAIN           10^4 bad commands from a separate participant during a lockstep
 #                                run: 0 applied (the record is the in-process one), 0 crashes,
 #                                each counted under its reason
@@ -253,6 +257,45 @@ assert sum(got.values()) == 10000, got
 print("rejected:", got)
 PY
     log "10000 bad commands: 0 applied (record identical), every one counted: $(cat "$tmp/sent.json")"
+    ;;
+  outside_first)
+    # issue 17: an outside participant that joined before the run and answered each JointState
+    # of joint 1 at once took joint 1 in 3 of 3 runs. Ours (tests/outside: Fast DDS's API and
+    # defaults, the wire types only) is up before the run starts and answers first.
+    domain=$1
+    outside="$build/tests/outside_participant"
+    scenario="$scen/payload.textproto"
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$outside" --domain "$domain" --joint 1 --duration-s 60 > "$tmp/outside.out" 2>&1 &
+    outside_pid=$!
+    started+=("$outside_pid")
+    for _ in $(seq 100); do
+      grep -q "command writer" "$tmp/outside.out" && break
+      sleep 0.1
+    done
+    guid=$(sed -n 's/^outside_participant: command writer //p' "$tmp/outside.out")
+    [[ -n $guid ]] || fail "the outside participant did not start"
+    sleep 1  # discovered before the run's processes start
+    rc=0
+    "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$tmp/run" --no-figures \
+      > "$tmp/run.out" 2>&1 || rc=$?
+    kill -TERM "$outside_pid" 2> /dev/null || true
+    wait "$outside_pid" 2> /dev/null || true
+    [[ $rc -eq 1 ]] || fail "the run beside the outside participant: exit $rc, expected 1 (degraded)"
+    [[ $(summary "$tmp/run/summary.json" "d['verdict']['status']") == degraded ]] \
+      || fail "the verdict is not degraded"
+    # ... never owned joint 1: the record is the in-process one, byte for byte ...
+    same_record "$tmp/ref" "$tmp/run"
+    # ... and the verdict names it by the GUID Fast DDS gives its writer, with a count.
+    named=$(summary "$tmp/run/summary.json" \
+      "[p for p in d['verdict']['problems'] if p.startswith('joint 1: ') and ' commands from writer $guid, which does not own it' in p]")
+    [[ $named != "[]" ]] || fail "the verdict does not name writer $guid: $(summary "$tmp/run/summary.json" "d['verdict']['problems']")"
+    n=$(summary "$tmp/run/summary.json" \
+      "int([p for p in d['verdict']['problems'] if '$guid' in p][0].split(' ')[2])")
+    [[ $n -gt 1000 ]] || fail "the verdict counts only $n of its commands"
+    refused=$(summary "$tmp/run/summary.json" "d['rejected']['foreign_writer'] + d['rejected']['stale']")
+    [[ $refused -ge $n ]] || fail "the plant refused $refused commands, the supervisor saw $n from the outsider"
+    log "outside participant $guid answered first: $n commands, none applied (record identical), verdict names it"
     ;;
   cli)
     expect_exit() {  # expect_exit CODE PATTERN CMD...: exit code, and PATTERN in its output

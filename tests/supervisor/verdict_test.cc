@@ -141,6 +141,20 @@ TEST(Verdict, RefusedCommandsAreDegradedButStaleOnesAreTheDeadlinesBusiness) {
   EXPECT_EQ(v.allowed.at(0), "the plant refused 15 commands (foreign_writer 12, non_finite 3)");
 }
 
+TEST(Verdict, AnotherWriterForAnOwnedJointIsDegradedWhateverTheScenarioAllows) {
+  JudgedRun run;
+  run.cfg.expect.allow_refused_commands = true;
+  run.rec.rejected = {{"foreign_writer", 10000}};
+  run.end.ownership = {
+      "joint 1: 10000 commands from writer 01.0f.aa|0.0.1.3, which does not own it"};
+  const Verdict v = run.judge();
+  EXPECT_EQ(v.status, VerdictStatus::kDegraded);
+  EXPECT_EQ(v.allowed.at(0), "the plant refused 10000 commands (foreign_writer 10000)");
+  ASSERT_EQ(v.problems.size(), 1u);
+  EXPECT_EQ(v.problems[0], run.end.ownership[0]);
+  EXPECT_EQ(verdict_exit_code(v.status), 1);
+}
+
 TEST(Verdict, MissedDeadlinesOverTheShareAreDegraded) {
   JudgedRun run;
   run.timing.loop = LoopTiming{};
