@@ -11,7 +11,7 @@
 #   kill_lockstep DOMAIN   a 20 s lockstep run with controller 1 killed: lost after the lockstep
 #                 timeout, held, back (resumed) after its restart, the run completes
 #   restart_delays DOMAIN LOAD  the README's fault demo (fault-kill-restart, free-run, UDP) with the
-#                 restart after 0.1, 0.5, 1 and 2 s, LOAD 0 on a quiet machine, 1 beside two
+#                 restart after 0.1, 0.3 (as shipped), 0.5, 1 and 2 s: 5 trials, LOAD 0 on a quiet machine, 1 beside two
 #                 busy loops at nice 19 (bounded by the case): the arm is never lost — after the hand-over the
 #                 error never exceeds 1.5 times its value at the hand-over + 0.02 rad and is back
 #                 in the 0.01 rad band within 1 s; the verdict is never diverged, and anything else
@@ -232,7 +232,7 @@ PY
         started+=("$!")
       done
     fi
-    for delay in 0.1 0.5 1.0 2.0; do
+    for delay in 0.1 0.3 0.5 1.0 2.0; do  # 0.3: the shipped demo itself
       sed -e "s/restart_after_s: 0.3/restart_after_s: $delay/" \
         "$scen/fault-kill-restart.textproto" > "$tmp/delay-$delay.textproto"
       grep -q "restart_after_s: $delay" "$tmp/delay-$delay.textproto" || fail "no restart delay"
