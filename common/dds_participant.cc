@@ -10,7 +10,6 @@
 
 #include "common/errors.h"
 #include "common/input_file.h"
-#include "idl/armloopTypeObject.h"
 
 namespace armloop::dds {
 
@@ -121,7 +120,8 @@ Participant::Participant(int domain_id, const std::string& profile, const std::s
     throw ConfigError("--domain " + std::to_string(domain_id) + ": must be within 0..232");
   }
   fdds::DomainParticipantQos qos = load_profile(profile);
-  registerarmloopTypes();  // TypeObjects: generic DDS tools can introspect the types (idempotent)
+  // No TypeObjects (fastddsgen -typeobject): Cyclone DDS 0.10 rejects the TYPE_INFORMATION that
+  // Fast DDS 2.9 then announces, and matches nothing (docs/interfaces.md, "Other vendors").
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   qos.name(name);
   participant_ = factory->create_participant(domain_id, qos);

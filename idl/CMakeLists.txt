@@ -7,14 +7,12 @@ set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(idl_sources "")
 set(idl_headers "")
 foreach(idl ${ARMLOOP_IDL_FILES})
-  set(outs ${gen_dir}/idl/${idl}.cxx ${gen_dir}/idl/${idl}PubSubTypes.cxx
-           ${gen_dir}/idl/${idl}TypeObject.cxx)
-  set(hdrs ${gen_dir}/idl/${idl}.h ${gen_dir}/idl/${idl}PubSubTypes.h
-           ${gen_dir}/idl/${idl}TypeObject.h)
+  set(outs ${gen_dir}/idl/${idl}.cxx ${gen_dir}/idl/${idl}PubSubTypes.cxx)
+  set(hdrs ${gen_dir}/idl/${idl}.h ${gen_dir}/idl/${idl}PubSubTypes.h)
   add_custom_command(
     OUTPUT ${outs} ${hdrs}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${gen_dir}/idl
-    COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -typeobject -d ${gen_dir}/idl ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
+    COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -cs -d ${gen_dir}/idl ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${idl}.idl
     COMMENT "fastddsgen ${idl}.idl"
     VERBATIM)
@@ -22,8 +20,10 @@ foreach(idl ${ARMLOOP_IDL_FILES})
   list(APPEND idl_headers ${hdrs})
 endforeach()
 
-# -typeobject: TypeObjects travel with discovery, so generic DDS tools can introspect the types.
-# (They were first for an SQL content filter on joint; partitions replaced it: docs/interfaces.md.)
+# No -typeobject: with TypeObjects registered, Fast DDS 2.9 announces TYPE_INFORMATION that Cyclone
+# DDS 0.10 rejects (it then matches no armloop endpoint). They were for an SQL content filter on
+# joint, which partitions replaced, and for introspection, which no armloop tool uses; types are
+# matched by name, as every vendor can (docs/interfaces.md, "Other vendors").
 # Generated code is not ours: no -Werror on it, and its headers are SYSTEM for consumers.
 add_library(dds_types ${idl_sources})
 add_library(armloop::dds_types ALIAS dds_types)

@@ -229,6 +229,7 @@ add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93
 # An outside participant of the test's own (Fast DDS's API and defaults, the wire types only:
 # tests/outside) present before a lockstep run answers joint 1's states first: it never owns the
 # joint (the record is the in-process one) and the verdict names its writer's GUID.
+add_subdirectory(interop)
 add_executable(outside_participant outside/outside_participant.cc)
 target_link_libraries(outside_participant PRIVATE armloop::dds_types)
 armloop_warnings(outside_participant)
