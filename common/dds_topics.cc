@@ -54,19 +54,20 @@ fdds::DataWriterQos loop_writer_qos() {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   reliable(qos);
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  // Keep all: a sample leaves the writer's history only once every reliable reader has it, so a
-  // recorder that falls behind slows the writer down (write() blocks, bounded) instead of losing
-  // samples. With keep-last 64, and even 1000, the supervisor lost PlantState samples when other
-  // participants joined during a run (measured). Best-effort watchers (armloop top) never block it.
-  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
-  // Up to 2000 samples per instance (4 s at 500 Hz; an unkeyed topic's writer may hold all
-  // 32000): room for a recorder that lags while participants join (with 2000 in all, PlantState
-  // samples were dropped when a monitor joined a fast lockstep run). The history grows on
-  // demand, so data-sharing is off: it preallocates max_samples x the sample's size up front
-  // (a 31 MB PlantState segment in the plant); the shared-memory transport serves the same host.
-  qos.resource_limits().max_samples = 32000;
+  // Keep last 2000 per instance (4 s at 500 Hz): write() never blocks, whatever a reader does.
+  // It was keep all (blocking up to 2 s) so that a recorder that lagged slowed the writer instead
+  // of losing samples; but then any reader that matched and did not acknowledge stalled the loop
+  // (issue 18, measured with a Cyclone DDS reader that never took: joints lost, 1 614 instead of
+  // 3 577 steps/s, a record unlike the in-process one). The recorder is kept within the history
+  // by lockstep's own flow control instead (RecorderProgress: kRecorderWindowSteps), and what it
+  // misses in a free run is counted (samples_lost). The history grows on demand, so data-sharing
+  // is off: it preallocates max_samples x the sample's size up front (a 31 MB PlantState segment
+  // in the plant); the shared-memory transport serves the same host.
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = kLoopHistoryDepth;
+  qos.resource_limits().max_samples = 16 * kLoopHistoryDepth;
   qos.resource_limits().max_instances = 16;
-  qos.resource_limits().max_samples_per_instance = 2000;
+  qos.resource_limits().max_samples_per_instance = kLoopHistoryDepth;
   qos.data_sharing().off();
   qos.reliability().max_blocking_time = duration(std::chrono::seconds(2));
   // Heartbeats every 100 ms (Fast DDS: 3 s): after a link outage a reader asks for what it
@@ -80,6 +81,7 @@ fdds::DataWriterQos loop_writer_qos() {
 fdds::DataWriterQos statistics_writer_qos() {
   fdds::DataWriterQos qos = loop_writer_qos();
   // About one sample a second: 64 are a minute of a recorder that does not read.
+  qos.history().depth = 64;
   qos.resource_limits().max_samples = 64;
   qos.resource_limits().max_instances = 1;
   qos.resource_limits().max_samples_per_instance = 64;
@@ -118,6 +120,24 @@ fdds::DataReaderQos loop_reader_qos(bool keep_all) {
     qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
     qos.history().depth = 1;
   }
+  return qos;
+}
+
+fdds::DataWriterQos progress_writer_qos() {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  reliable(qos);
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+fdds::DataReaderQos progress_reader_qos() {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  reliable(qos);
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
   return qos;
 }
 

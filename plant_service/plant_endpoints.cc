@@ -27,6 +27,8 @@ PlantEndpoints::PlantEndpoints(dds::Participant& p, int joints, std::chrono::mic
   }
   event_reader_ =
       p.reader(p.topic<msg::ScenarioEventPubSubType>(dds::kEventTopic), dds::event_reader_qos());
+  progress_reader_ = p.reader(p.topic<msg::RecorderProgressPubSubType>(dds::kRecorderProgressTopic),
+                              dds::progress_reader_qos());
   stats_writer_ = p.writer(p.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                            dds::statistics_writer_qos());
   status_reader_ = p.reader(p.topic<msg::ParticipantStatusPubSubType>(dds::kStatusTopic),

@@ -41,6 +41,7 @@ class PlantEndpoints {
 
   const std::vector<fdds::DataReader*>& command_readers() const { return command_readers_; }
   fdds::DataReader* event_reader() const { return event_reader_; }
+  fdds::DataReader* progress_reader() const { return progress_reader_; }
   dds::StatusWatch& status_watch() { return *status_watch_; }
 
  private:
@@ -49,6 +50,7 @@ class PlantEndpoints {
   fdds::DataWriter* stats_writer_ = nullptr;
   std::vector<fdds::DataReader*> command_readers_;  // [i]: joint i + 1's partition
   fdds::DataReader* event_reader_ = nullptr;
+  fdds::DataReader* progress_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;
   std::unique_ptr<dds::StatusWatch> status_watch_;
 };

@@ -84,6 +84,7 @@ class PlantRun {
            const PlantNodeOptions& options)
       : listener_(listener),
         status_(status),
+        received_(rs),
         cfg_(rs.basics),
         own_(own),
         run_id_(rs.sample.run_id()),
@@ -113,11 +114,21 @@ class PlantRun {
     return 1;
   }
 
-  // Takes new events; returns true once the run-start event has been seen.
+  // Takes new events; returns true once the run-start event has been seen. Only the supervisor's
+  // (the participant that published the scenario): in the open profile anyone may write events,
+  // and an owner event from anyone else would hand a joint to a stranger.
   bool drain_events() {
-    msg::ScenarioEvent e;
-    while (dds::take_valid(io_.event_reader(), e)) {
-      if (e.run_id() != run_id_) continue;
+    msg::ScenarioEvent& e = event_;
+    fdds::SampleInfo info;
+    while (io_.event_reader()->take_next_sample(&e, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || e.run_id() != run_id_) continue;
+      if (!received_.from_supervisor(dds::writer_guid(info.publication_handle))) {
+        if (foreign_events_++ == 0) {
+          spdlog::warn("plant: events from writer {}, not the supervisor's participant: ignored",
+                       guid_text(dds::writer_guid(info.publication_handle)));
+        }
+        continue;
+      }
       if (e.kind() == msg::EVENT_RUN_START) {
         started_ = true;
         // Started with another plant process: this one was started again mid-run.
@@ -264,6 +275,22 @@ class PlantRun {
     return 0;
   }
 
+  // Lockstep's flow control toward the recorder (RecorderProgress, docs/interfaces.md): state k
+  // must wait while k is more than kRecorderWindowSteps ahead of the newest state the recorder
+  // took, so that it never falls behind the writers' keep-last histories. Takes the newest
+  // progress from the supervisor's participant only when near the window (not every step).
+  bool recorder_behind(std::uint64_t k) {
+    if (recorder_unheld_ || k <= recorder_step_ + dds::kRecorderWindowSteps) return false;
+    msg::RecorderProgress p;
+    fdds::SampleInfo info;
+    while (io_.progress_reader()->take_next_sample(&p, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || p.run_id() != run_id_) continue;
+      if (!received_.from_supervisor(dds::writer_guid(info.publication_handle))) continue;
+      recorder_step_ = std::max<std::uint64_t>(recorder_step_, p.step());
+    }
+    return k > recorder_step_ + dds::kRecorderWindowSteps;
+  }
+
   // Lockstep: state k_ (just reached) out of bounds. Kept for the end of the run.
   bool diverged() {
     divergence_ = loop_.divergence(k_);
@@ -284,6 +311,7 @@ class PlantRun {
 
   dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
+  const contract::ReceivedScenario& received_;
   const contract::RunBasics& cfg_;
   const PlantConfig& own_;  // the plant's part of the run
   std::uint64_t run_id_;
@@ -298,6 +326,10 @@ class PlantRun {
   bool started_ = false;
   bool joined_late_ = false;
   std::uint32_t owners_assigned_ = 0;  // bit j: joint j + 1 has an owner (the handshake)
+  std::uint64_t foreign_events_ = 0;   // events from another participant than the supervisor's
+  std::uint64_t recorder_step_ = 0;    // the newest state the recorder reported taken
+  bool recorder_unheld_ = false;       // the recorder stalled: no more waiting for it
+  msg::ScenarioEvent event_;
   std::uint64_t k_ = 0;
   std::int64_t published_ns_ = 0;
   std::optional<Divergence> divergence_;  // the state that stopped the run
@@ -325,12 +357,18 @@ class LockstepDriver : public dds::LoopListener::Target {
     if (begin_step()) progress();
     while (!finished_) {
       // Wakes at the end of the run, else when the clock of the step under way may have
-      // something to say (a step that started later only moves that moment later).
-      listener_.wait_for(lock, run_.loop_.barrier().next_check(Clock::now()));
+      // something to say (a step that started later only moves that moment later); every
+      // millisecond while the recorder holds the next step.
+      listener_.wait_for(lock, held_ ? std::chrono::milliseconds(1)
+                                     : run_.loop_.barrier().next_check(Clock::now()));
       if (finished_) break;
       if (stop_requested()) {
         end_run(run_.fail("stopped at step " + std::to_string(run_.k_)));  // no callback steps on
         break;
+      }
+      if (held_) {
+        release_if_recorded(Clock::now());
+        continue;
       }
       check_step_clock(Clock::now());
     }
@@ -339,7 +377,7 @@ class LockstepDriver : public dds::LoopListener::Target {
 
   // The listener's call (its lock held): one joint's new commands; maybe the step is complete.
   void on_samples(fdds::DataReader* reader) override {
-    if (finished_) return;
+    if (finished_) return;  // (held_: the commands are taken, the step waits for the recorder)
     const auto& readers = run_.io_.command_readers();
     const auto it = std::find(readers.begin(), readers.end(), reader);
     if (it != readers.end()) run_.take_commands_of(static_cast<int>(it - readers.begin()) + 1);
@@ -368,7 +406,7 @@ class LockstepDriver : public dds::LoopListener::Target {
 
   // Completes every step whose expected commands are in (several if every joint is lost).
   void progress() {
-    while (!finished_ && run_.loop_.barrier().complete()) {
+    while (!finished_ && !held_ && run_.loop_.barrier().complete()) {
       run_.loop_.barrier().finish_step();
       run_.advance();
       run_.loop_.stats().add_step(Clock::now());
@@ -381,8 +419,29 @@ class LockstepDriver : public dds::LoopListener::Target {
         end_run(kDivergedRun);
         return;
       }
+      if (run_.recorder_behind(run_.k_)) {  // state k waits for the recorder (main thread)
+        held_ = true;
+        held_since_ = Clock::now();
+        return;
+      }
       if (!begin_step()) return;
     }
+  }
+
+  // The main thread's look while the recorder holds step k: go on once it has caught up, or once
+  // it has not moved for the hard timeout (it is stuck, not slow: its record will say what it
+  // missed, and the run is not the recorder's to stop).
+  void release_if_recorded(Clock::time_point now) {
+    if (run_.recorder_behind(run_.k_)) {
+      if (now - held_since_ < run_.options_.hard_timeout) return;
+      spdlog::warn(
+          "plant: step {}: the recorder is at step {} and did not move for {} ms: "
+          "stepping on without waiting for it",
+          run_.k_, run_.recorder_step_, run_.options_.hard_timeout.count());
+      run_.recorder_unheld_ = true;
+    }
+    held_ = false;
+    if (begin_step()) progress();
   }
 
   void end_run(int result) {
@@ -427,6 +486,8 @@ class LockstepDriver : public dds::LoopListener::Target {
   dds::LoopListener& listener_;
   bool finished_ = false;  // the run ended (result_: 0, or fail's); under the listener's lock
   int result_ = 0;
+  bool held_ = false;  // step k_ waits for the recorder (RecorderProgress), since held_since_
+  Clock::time_point held_since_;
 };
 
 int PlantRun::run() {

@@ -15,8 +15,19 @@ ReceivedScenario wait_for_scenario(dds::Participant& participant,
       participant.reader(participant.topic<msg::RunScenarioPubSubType>(dds::kScenarioTopic),
                          dds::durable_reader_qos());
   msg::RunScenario sample;
-  const bool got = dds::wait_until([&] { return dds::take_valid(reader, sample); },
-                                   [] { return stop_requested(); }, timeout);
+  WriterGuid writer{};
+  const auto take = [&] {
+    dds::fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      writer = dds::writer_guid(info.publication_handle);
+      return true;
+    }
+    return false;
+  };
+  const bool got =
+      dds::wait_until([&] { return take(); }, [] { return stop_requested(); }, timeout);
   if (!got) {
     throw std::runtime_error(stop_requested()
                                  ? "stopped while waiting for the scenario"
@@ -29,7 +40,14 @@ ReceivedScenario wait_for_scenario(dds::Participant& participant,
       sample.scenario_text(), sample.source_path(),
       sample.seed_override() ? std::optional<std::uint64_t>(sample.seed()) : std::nullopt);
   RunBasics basics = resolve_basics(source);
-  return {std::move(sample), std::move(source), std::move(basics)};
+  return {std::move(sample), std::move(source), std::move(basics), writer};
+}
+
+bool ReceivedScenario::from_supervisor(const WriterGuid& other) const {
+  for (std::size_t i = 0; i < 12; ++i) {
+    if (other[i] != writer[i]) return false;
+  }
+  return true;
 }
 
 }  // namespace armloop::contract

@@ -17,6 +17,10 @@ struct ReceivedScenario {
   msg::RunScenario sample;
   ScenarioSource source;
   RunBasics basics;
+  // The writer of the scenario: the supervisor's. Its participant (the GUID's first 12 bytes) is
+  // the only one whose events and recorder progress the plant takes (from_supervisor).
+  WriterGuid writer{};
+  bool from_supervisor(const WriterGuid& other) const;
   bool freerun() const { return sample.mode() == "freerun"; }
 };
 

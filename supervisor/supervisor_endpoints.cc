@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "common/dds_topics.h"
 #include "common/joint_vector.h"
 
@@ -26,6 +28,8 @@ SupervisorEndpoints::SupervisorEndpoints(dds::Participant& p, std::uint64_t run_
                                 dds::durable_reader_qos());
   store_writer_ = p.writer(p.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointStoreTopic),
                            dds::durable_writer_qos());
+  progress_writer_ = p.writer(p.topic<msg::RecorderProgressPubSubType>(dds::kRecorderProgressTopic),
+                              dds::progress_writer_qos());
   stats_reader_ = p.reader(p.topic<msg::LoopStatisticsPubSubType>(dds::kLoopStatisticsTopic),
                            dds::loop_reader_qos(true));
 }
@@ -41,6 +45,15 @@ void SupervisorEndpoints::write_event(msg::EventKind kind, std::uint64_t step, d
   e.value(value);
   e.joint(0);
   event_writer_->write(&e);
+}
+
+void SupervisorEndpoints::write_progress() {
+  if (newest_state_ == progress_sent_) return;
+  msg::RecorderProgress p;
+  p.run_id(run_id_);
+  p.step(newest_state_);
+  progress_writer_->write(&p);
+  progress_sent_ = newest_state_;
 }
 
 void SupervisorEndpoints::write_owner(const JointOwners::Assignment& a, std::uint64_t step) {
@@ -59,7 +72,10 @@ bool SupervisorEndpoints::drain(StepRecorder& recorder, JointOwners& owners) {
   bool any = false;
   while (dds::take_valid(state_reader_, state_)) {
     any = true;
-    if (state_.run_id() == run_id_) owners.set_lost_mask(state_.lost_mask());
+    if (state_.run_id() == run_id_) {
+      owners.set_lost_mask(state_.lost_mask());
+      newest_state_ = std::max(newest_state_, state_.step());
+    }
     recorder.take_state(state_);
   }
   fdds::SampleInfo info;

@@ -166,6 +166,7 @@ class SupervisorRun {
       // processes; docs/performance.md). The readers keep every sample meanwhile.
       std::this_thread::sleep_for(kRecordBatch);
       if (drain()) last_sample = Clock::now();
+      io_.write_progress();  // lockstep's flow control toward this recorder
       poll_status();
       const std::uint64_t recorded = recorder_->advance();
       hand_over(recorded);

@@ -31,10 +31,18 @@ TEST(DdsTopicsTest, LoopReadersKeepAllOrTheNewest) {
   EXPECT_EQ(loop_reader_qos(false).history().depth, 1);
 }
 
-TEST(DdsTopicsTest, LoopWritersBoundTheirHistoryPerWriter) {
+TEST(DdsTopicsTest, LoopWritersKeepTheLastSamplesAndNeverWaitForAReader) {
+  // Keep last: no reader, slow, dead or not acknowledging, can block a loop writer (issue 18).
   // Same-host data-sharing would preallocate max_samples samples (docs/performance.md, footprint).
-  EXPECT_EQ(loop_writer_qos().history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+  for (const auto& q : {loop_writer_qos(), joint_state_writer_qos(), statistics_writer_qos(),
+                        progress_writer_qos(), durable_writer_qos(), status_writer_qos()}) {
+    EXPECT_EQ(q.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+    EXPECT_LE(q.history().depth, q.resource_limits().max_samples_per_instance);
+  }
+  EXPECT_EQ(loop_writer_qos().history().depth, kLoopHistoryDepth);
   EXPECT_EQ(loop_writer_qos().resource_limits().max_samples_per_instance, 2000);
+  // The recorder's window is within what the writers keep, with room for a batch's lag.
+  EXPECT_LE(2 * kRecorderWindowSteps, static_cast<std::uint32_t>(kLoopHistoryDepth));
   EXPECT_EQ(loop_writer_qos().data_sharing().kind(), fdds::OFF);
   EXPECT_EQ(statistics_writer_qos().resource_limits().max_samples, 64);
   EXPECT_EQ(statistics_writer_qos().reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
