@@ -3,9 +3,10 @@
 # Pure core: the whole run's configuration, the in-process runner, the recorder, metrics (no I/O,
 # no DDS entities, no threads; the recorder takes the DDS message types as plain values).
 armloop_library(supervisor_core
-  SOURCES run_config.cc inprocess_runner.cc metrics.cc record_row.cc step_recorder.cc
-          fault_report.cc verdict.cc
-  HEADERS run_config.h inprocess_runner.h metrics.h run_record.h record_row.h step_recorder.h
+  SOURCES run_config.cc inprocess_runner.cc metrics.cc record_row.cc record_sink.cc
+          step_recorder.cc fault_report.cc verdict.cc
+  HEADERS run_config.h inprocess_runner.h metrics.h run_record.h record_row.h record_sink.h
+          step_recorder.h
           fault_report.h expectations.h verdict.h run_timing.h
   PUBLIC_DEPS armloop::controller_config armloop::plant_config armloop::plant_loop
               armloop::run_contract armloop::dds_types
@@ -13,8 +14,10 @@ armloop_library(supervisor_core
 
 # Files: run directories, reports, record diffs, sweeps.
 armloop_library(supervisor_io
-  SOURCES run_writer.cc run_summary.cc run_report.cc run_finish.cc step_progress.cc record_diff.cc sweep.cc
-  HEADERS run_writer.h run_summary.h run_report.h run_finish.h step_progress.h record_diff.h sweep.h
+  SOURCES run_writer.cc record_stream.cc run_recover.cc run_summary.cc run_report.cc run_finish.cc
+          step_progress.cc record_diff.cc sweep.cc
+  HEADERS run_writer.h record_stream.h run_recover.h run_summary.h run_report.h run_finish.h
+          step_progress.h record_diff.h sweep.h
   PUBLIC_DEPS supervisor_core
   PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog Threads::Threads)
 target_compile_definitions(supervisor_io PRIVATE

@@ -5,6 +5,8 @@
 //   armloop diff RUN_A RUN_B                               identical records, or the first
 //                                                          difference, and both verdicts
 //   armloop sweep SPEC                                     a grid of in-process runs on all cores
+//   armloop recover RUN                                    the summary of a run whose supervisor
+//                                                          was killed (verdict interrupted)
 // Exit codes of `run` (the run's verdict, docs/faults.md): 0 ok, 1 degraded, failed expectations,
 // failed or interrupted, 3 diverged, 2 bad flags or a bad scenario file (nothing was run).
 #include <spdlog/spdlog.h>
@@ -29,6 +31,7 @@
 #include "supervisor/record_diff.h"
 #include "supervisor/run_config.h"
 #include "supervisor/run_finish.h"
+#include "supervisor/run_recover.h"
 #include "supervisor/run_report.h"
 #include "supervisor/run_summary.h"
 #include "supervisor/run_writer.h"
@@ -160,6 +163,28 @@ int diff_command(const std::string& a, const std::string& b) {
   return d.identical ? cli::kExitOk : cli::kExitFailure;
 }
 
+// armloop recover DIR: the verdict's exit code (1: interrupted, 3 diverged), 2 if DIR cannot be
+// recovered (not a run directory, a corrupted record, a summary already there).
+int recover_command(const std::string& dir) {
+  supervisor::Recovered r;
+  try {
+    r = supervisor::recover_run(dir);
+  } catch (const InputError& e) {
+    std::cerr << "armloop recover: " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+  std::printf(
+      "recovered %llu of %llu steps (the record ends at step %llu%s): %s/summary.json\n",
+      static_cast<unsigned long long>(r.steps), static_cast<unsigned long long>(r.steps_expected),
+      static_cast<unsigned long long>(r.stopped_at),
+      r.bytes_truncated > 0
+          ? (", " + std::to_string(r.bytes_truncated) + " bytes of a cut-short entry left out")
+                .c_str()
+          : "",
+      dir.c_str());
+  return supervisor::verdict_exit_code(r.verdict.status);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,6 +246,16 @@ int main(int argc, char** argv) {
   sweep->add_option("--workers", sweep_workers, "Worker threads (default: every core)")
       ->check(CLI::NonNegativeNumber);
 
+  auto* recover = app.add_subcommand(
+      "recover",
+      "Write the summary of a run whose supervisor was killed, from its streamed record.pb "
+      "(verdict interrupted)");
+  recover->footer(
+      "Exit code: the verdict's (1 interrupted, 3 diverged); 2 if RUN is not a run directory, its "
+      "record is corrupt, or it has its summary.json already.");
+  std::string recover_dir;
+  recover->add_option("RUN", recover_dir, "Run directory")->required();
+
   supervisor::MonitorOptions mon;
   std::string echo_topic;
   auto* echo = app.add_subcommand("echo", "Print the samples of one topic of a running bench");
@@ -252,6 +287,7 @@ int main(int argc, char** argv) {
     }
   }
   if (*diff) return diff_command(diff_a, diff_b);
+  if (*recover) return recover_command(recover_dir);
   if (*sweep) return supervisor::sweep_command(sweep_spec, sweep_out, sweep_workers);
   if (*run && mode != "inprocess") {
     if (!out.empty()) {  // before any process starts (the default, runs/<name>: the supervisor's)

@@ -2,6 +2,7 @@
 // the same way). Definitions in docs/method.md; summary.json carries them.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,5 +43,36 @@ struct RunMetrics {
 };
 
 RunMetrics compute_metrics(const RunConfig& cfg, const RunRecord& record);
+
+// The same metrics from the rows one at a time, in step order (a record streamed from its file:
+// no row is kept). `events`: the record's (the fault events are skipped). compute_metrics is
+// this over a RunRecord.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(const RunConfig& cfg, int joints, const std::vector<EventRow>& events);
+  // The next row: `joints` holds one JointRow per joint.
+  void add(const StepRow& step, const JointRow* joints);
+  RunMetrics finish(const std::vector<std::uint64_t>& guard_events) const;
+
+ private:
+  struct Joint {
+    JointMetrics m;
+    double sum_sq = 0, model_sq = 0, persist_sq = 0;
+    std::size_t model_count = 0, persist_count = 0, sign_total = 0, sign_agree = 0, active = 0;
+    JointRow first, prev;
+  };
+  // A scenario event's settling window: its rows up to the next scenario event's step.
+  struct Window {
+    EventRow event;
+    std::size_t rows = 0;
+    bool left = false, outside_last = false;  // some row outside the band; the newest one is
+    std::uint64_t settled_step = 0;           // the first row's step after the last outside
+  };
+
+  double dt_, transient_s_, band_;
+  std::vector<Joint> joints_;
+  std::vector<Window> windows_;
+  std::size_t steps_ = 0;
+};
 
 }  // namespace armloop::supervisor

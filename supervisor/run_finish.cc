@@ -19,6 +19,23 @@ Verdict finish_run(const std::string& dir, const RunConfig& cfg, const std::stri
   return verdict;
 }
 
+Verdict finish_streamed_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
+                            const RunTiming& timing,
+                            const std::function<RunEnd(const RecordFile& file)>& end_of,
+                            bool figures,
+                            const std::function<void(const std::string& dir)>& save_weights,
+                            RunRecord& record) {
+  StreamedRecord s = stream_run_record(dir, cfg);
+  const RunEnd end = end_of(s.file);
+  record = std::move(s.file.record);
+  const Verdict verdict = judge_run(cfg, record, s.metrics, timing, end);
+  write_run(dir, cfg, mode, record, s.metrics, timing, verdict, RecordFiles::kStreamed);
+  save_weights(dir);
+  if (figures) draw_figures(dir);
+  print_summary(cfg, record.steps_recorded(), s.metrics, timing, verdict, dir);
+  return verdict;
+}
+
 void report_faults(const RunConfig& cfg, const RunRecord& record) {
   for (const FaultEntry& e : fault_entries(cfg, record)) {
     spdlog::warn(

@@ -24,6 +24,17 @@ Verdict finish_run(const std::string& dir, const RunConfig& cfg, const std::stri
                    const RunRecord& record, const RunTiming& timing, const RunEnd& end,
                    bool figures, const std::function<void(const std::string& dir)>& save_weights);
 
+// The same for a record streamed to DIR/record.pb (the supervisor's; a recovered run's), which is
+// read back without holding its rows (stream_run_record): `end_of` says how the run ended given
+// the record read back (its steps_recorded(), divergence). Returns the verdict and the record
+// (rows: only those the fault report reads). Throws InputError.
+Verdict finish_streamed_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
+                            const RunTiming& timing,
+                            const std::function<RunEnd(const RecordFile& file)>& end_of,
+                            bool figures,
+                            const std::function<void(const std::string& dir)>& save_weights,
+                            RunRecord& record);
+
 // Warns of each loss of a joint's controller (fault_report.h); the verdict judges them.
 void report_faults(const RunConfig& cfg, const RunRecord& record);
 

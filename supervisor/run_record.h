@@ -63,6 +63,11 @@ struct RunRecord {
   // before it.
   std::optional<plant::Divergence> divergence;
 
+  // A record streamed to its file (the supervisor's, a recovered one) is not held whole: then
+  // steps/joints keep only the rows the fault report reads, and this counts the record's steps.
+  std::optional<std::uint64_t> streamed_steps;
+  std::uint64_t steps_recorded() const { return streamed_steps ? *streamed_steps : steps.size(); }
+
   const JointRow& at(std::size_t step, int joint) const {
     return joints[step * static_cast<std::size_t>(joint_count) + static_cast<std::size_t>(joint)];
   }

@@ -401,9 +401,9 @@ summary::RunSummary run_summary(const RunConfig& cfg, const std::string& mode, c
   s.set_transient_s(cfg.transient_s);
   s.set_settle_band_rad(cfg.settle_band_rad);
   s.set_steps_expected(u32(rec.steps_expected, "steps_expected"));
-  s.set_steps_recorded(u32(rec.steps.size(), "steps_recorded"));
+  s.set_steps_recorded(u32(rec.steps_recorded(), "steps_recorded"));
   s.set_samples_lost(u32(rec.samples_lost, "samples_lost"));
-  s.set_complete(rec.samples_lost == 0 && rec.steps.size() == rec.steps_expected);
+  s.set_complete(rec.samples_lost == 0 && rec.steps_recorded() == rec.steps_expected);
   *s.mutable_verdict() = verdict_summary(verdict);
   s.set_record_sha256(record_sha256);
   add_metrics(metrics, rec.controller, s);

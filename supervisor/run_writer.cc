@@ -1,9 +1,8 @@
 #include "supervisor/run_writer.h"
 
-#include <google/protobuf/io/zero_copy_stream_impl.h>
-#include <google/protobuf/util/delimited_message_util.h>
 #include <openssl/evp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,7 +10,7 @@
 #include <sstream>
 
 #include "common/errors.h"
-#include "idl/record.pb.h"
+#include "supervisor/record_stream.h"
 #include "supervisor/run_summary.h"
 
 namespace armloop::supervisor {
@@ -30,27 +29,33 @@ std::ofstream open_out(const std::string& path, std::ios::openmode mode = std::i
   return out;
 }
 
+// One row of record.csv (without its newline).
+void csv_line(std::string& line, const StepRow& step, const JointRow* rows, int joints) {
+  line.clear();
+  put(line, step.t);
+  for (int i = 0; i < joints; ++i) {
+    const JointRow& r = rows[i];
+    for (double v : {r.q, r.qdot, r.q_d, r.q_hat, r.u, r.k1, r.k2, r.k3}) {
+      line += ',';
+      put(line, v);
+    }
+    line += r.adapt ? ",1" : ",0";
+    for (double v : {r.q_meas, r.qdot_meas, r.e_m, r.e_u, r.sens_model, r.sens_true}) {
+      line += ',';
+      put(line, v);
+    }
+  }
+  line += ',';
+  put(line, step.payload_kg);
+}
+
 void write_csv(const std::string& path, const RunRecord& rec) {
   auto out = open_out(path);
   out << record_csv_header(rec.joint_count) << '\n';
   std::string line;
+  const auto n = static_cast<std::size_t>(rec.joint_count);
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {
-    line.clear();
-    put(line, rec.steps[k].t);
-    for (int i = 0; i < rec.joint_count; ++i) {
-      const JointRow& r = rec.at(k, i);
-      for (double v : {r.q, r.qdot, r.q_d, r.q_hat, r.u, r.k1, r.k2, r.k3}) {
-        line += ',';
-        put(line, v);
-      }
-      line += r.adapt ? ",1" : ",0";
-      for (double v : {r.q_meas, r.qdot_meas, r.e_m, r.e_u, r.sens_model, r.sens_true}) {
-        line += ',';
-        put(line, v);
-      }
-    }
-    line += ',';
-    put(line, rec.steps[k].payload_kg);
+    csv_line(line, rec.steps[k], &rec.joints[k * n], rec.joint_count);
     out << line << '\n';
   }
   if (!out) throw InputError(path + ": write failed");
@@ -58,57 +63,19 @@ void write_csv(const std::string& path, const RunRecord& rec) {
 
 void write_pb(const std::string& path, const RunConfig& cfg, const std::string& mode,
               const RunRecord& rec) {
-  auto out = open_out(path, std::ios::out | std::ios::binary);
-  google::protobuf::io::OstreamOutputStream stream(&out);
-  using google::protobuf::util::SerializeDelimitedToZeroCopyStream;
-  record::RecordHeader header;
-  header.set_scenario(cfg.name);
-  header.set_mode(mode);
-  header.set_joint_count(static_cast<unsigned>(rec.joint_count));
-  header.set_dt(cfg.dt());
-  header.set_steps_expected(rec.steps_expected);
-  for (const auto& c : rec.controller) header.add_controller(c);
-  SerializeDelimitedToZeroCopyStream(header, &stream);
-  record::StepRecord step;
+  RecordStreamWriter out(path, record_info(cfg, mode, rec.controller));
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {
-    step.Clear();
-    step.set_step(rec.steps[k].step);
-    step.set_t(rec.steps[k].t);
-    step.set_payload_kg(rec.steps[k].payload_kg);
-    for (int i = 0; i < rec.joint_count; ++i) {
-      const JointRow& r = rec.at(k, i);
-      auto* j = step.add_joint();
-      j->set_q(r.q);
-      j->set_qdot(r.qdot);
-      j->set_q_measured(r.q_meas);
-      j->set_qdot_measured(r.qdot_meas);
-      j->set_q_d(r.q_d);
-      j->set_q_hat(r.q_hat);
-      j->set_u(r.u);
-      j->set_k1(r.k1);
-      j->set_k2(r.k2);
-      j->set_k3(r.k3);
-      j->set_adaptation_active(r.adapt);
-      j->set_model_error(r.e_m);
-      j->set_command_error(r.e_u);
-      j->set_true_sensitivity(r.sens_true);
-      j->set_model_sensitivity(r.sens_model);
-    }
-    SerializeDelimitedToZeroCopyStream(step, &stream);
+    out.on_step(rec.steps[k], &rec.joints[k * static_cast<std::size_t>(rec.joint_count)], true);
   }
-  record::RecordFooter footer;
-  footer.set_steps_recorded(rec.steps.size());
-  footer.set_samples_lost(rec.samples_lost);
-  footer.set_complete(rec.samples_lost == 0 && rec.steps.size() == rec.steps_expected);
-  for (const auto& e : rec.events) {
-    auto* ev = footer.add_events();
-    ev->set_step(e.step);
-    ev->set_t(e.t);
-    ev->set_kind(e.kind);
-    ev->set_value(e.value);
-    ev->set_joint(static_cast<unsigned>(e.joint));
-  }
-  SerializeDelimitedToZeroCopyStream(footer, &stream);
+  for (const auto& e : rec.events) out.on_event(e);
+  RecordEnd end;
+  end.steps_expected = rec.steps_expected;
+  end.end_step = rec.divergence ? rec.divergence->step : rec.steps_expected;
+  end.samples_lost = rec.samples_lost;
+  end.guard_events = rec.guard_events;
+  end.rejected = rec.rejected;
+  end.divergence = rec.divergence;
+  out.on_end(end);
 }
 
 void write_events(const std::string& path, const RunRecord& rec) {
@@ -126,6 +93,18 @@ void write_events(const std::string& path, const RunRecord& rec) {
 
 }  // namespace
 
+RecordInfo record_info(const RunConfig& cfg, const std::string& mode,
+                       const std::vector<std::string>& labels) {
+  RecordInfo info;
+  info.scenario = cfg.name;
+  info.mode = mode;
+  info.joint_count = cfg.joint_count();
+  info.dt = cfg.dt();
+  info.steps_expected = cfg.steps;
+  info.controller = labels;
+  return info;
+}
+
 std::string record_csv_header(int joint_count) {
   std::string h = "t";
   for (int i = 1; i <= joint_count; ++i) {
@@ -140,6 +119,12 @@ std::string record_csv_header(int joint_count) {
   return h + ",payload_kg";
 }
 
+bool holds_interrupted_run(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::exists(dir + "/record.pb", ec) &&
+         !std::filesystem::exists(dir + "/summary.json", ec);
+}
+
 void check_run_dir(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -149,6 +134,12 @@ void check_run_dir(const std::string& dir) {
   for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec); p = p.parent_path()) {
     created = p;
     if (p == p.parent_path()) break;
+  }
+  if (holds_interrupted_run(dir)) {
+    throw InputError(dir +
+                     ": holds an interrupted run (record.pb without summary.json: its supervisor "
+                     "was killed); `armloop recover " +
+                     dir + "` writes its summary, or remove the directory");
   }
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the run directory: " + ec.message());
@@ -194,13 +185,15 @@ std::string sha256_file(const std::string& path) {
 
 std::string write_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
                       const RunRecord& rec, const RunMetrics& metrics, const RunTiming& timing,
-                      const Verdict& verdict) {
+                      const Verdict& verdict, RecordFiles files) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the run directory: " + ec.message());
   const std::string csv = dir + "/record.csv";
-  write_csv(csv, rec);
-  write_pb(dir + "/record.pb", cfg, mode, rec);
+  if (files == RecordFiles::kWriteAll) {
+    write_csv(csv, rec);
+    write_pb(dir + "/record.pb", cfg, mode, rec);
+  }
   write_events(dir + "/events.csv", rec);
   const std::string sha = sha256_file(csv);
   const std::string json = summary_json(run_summary(cfg, mode, rec, metrics, timing, verdict, sha));
@@ -208,6 +201,49 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   out << json;
   if (!out) throw InputError(dir + "/summary.json: write failed");
   return sha;
+}
+
+StreamedRecord stream_run_record(const std::string& dir, const RunConfig& cfg) {
+  const std::string pb = dir + "/record.pb";
+  // Pass 1: the events and the footer (the metrics' settling windows, the fault report's steps).
+  StreamedRecord out;
+  out.file = read_record_file(pb, [](const StepRow&, const JointRow*) {});
+  RunRecord& rec = out.file.record;
+  const int n = rec.joint_count;
+  if (n != cfg.joint_count()) {
+    throw InputError(pb + ": " + std::to_string(n) + " joints, the scenario " +
+                     std::to_string(cfg.joint_count()));
+  }
+  // The rows the fault report reads: each hand-over's step and the one before it.
+  std::vector<std::uint64_t> keep;
+  for (const EventRow& e : rec.events) {
+    if (e.kind == kHandoverEvent && e.step > 0) {
+      keep.push_back(e.step - 1);
+      keep.push_back(e.step);
+    }
+  }
+  std::sort(keep.begin(), keep.end());
+  // Pass 2: the rows, one at a time: record.csv, the metrics.
+  const std::string csv = dir + "/record.csv";
+  auto csv_out = open_out(csv);
+  csv_out << record_csv_header(n) << '\n';
+  MetricsAccumulator metrics(cfg, n, rec.events);
+  std::string line;
+  const RecordFile rows = read_record_file(pb, [&](const StepRow& step, const JointRow* joints) {
+    csv_line(line, step, joints, n);
+    csv_out << line << '\n';
+    metrics.add(step, joints);
+    if (std::binary_search(keep.begin(), keep.end(), step.step)) {
+      rec.steps.push_back(step);
+      rec.joints.insert(rec.joints.end(), joints, joints + n);
+    }
+  });
+  csv_out.flush();
+  if (!csv_out) throw InputError(csv + ": write failed");
+  if (rows.record.streamed_steps != rec.streamed_steps)
+    throw InputError(pb + ": changed while read");
+  out.metrics = metrics.finish(rec.guard_events);
+  return out;
 }
 
 }  // namespace armloop::supervisor

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "supervisor/metrics.h"
+#include "supervisor/record_stream.h"
 #include "supervisor/run_config.h"
 #include "supervisor/run_record.h"
 #include "supervisor/run_timing.h"
@@ -18,17 +19,41 @@ namespace armloop::supervisor {
 // em, eu, sens_model, sens_true; payload_kg).
 std::string record_csv_header(int joint_count);
 
-// Writes every file into `dir` (created if needed); summary.json is run_summary()'s
-// (supervisor/run_summary.h). Returns the SHA-256 of record.csv, which summary.json also carries.
-// Throws InputError naming the file on I/O failure.
+// The record header's fields of a run (the scenario's text, path and seed are the caller's).
+RecordInfo record_info(const RunConfig& cfg, const std::string& mode,
+                       const std::vector<std::string>& labels);
+
+enum class RecordFiles {
+  kWriteAll,  // write record.csv and record.pb from the RunRecord
+  kStreamed,  // they are there (stream_run_record): events.csv and summary.json only
+};
+
+// A run's record made from its streamed record.pb (docs/faults.md, "Durable records").
+struct StreamedRecord {
+  RecordFile file;  // file.record: no rows but those the fault report reads (streamed_steps)
+  RunMetrics metrics;
+};
+
+// Reads DIR/record.pb twice, never holding its rows: the events and the footer first, then row
+// by row record.csv and the metrics. Throws InputError naming the file.
+StreamedRecord stream_run_record(const std::string& dir, const RunConfig& cfg);
+
+// Writes every file into `dir` (created if needed), record.csv and record.pb as `files` says;
+// summary.json is run_summary()'s (supervisor/run_summary.h).
+// Returns the SHA-256 of record.csv, which summary.json also carries. Throws InputError naming
+// the file on I/O failure.
 std::string write_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
                       const RunRecord& record, const RunMetrics& metrics, const RunTiming& timing,
-                      const Verdict& verdict);
+                      const Verdict& verdict, RecordFiles files = RecordFiles::kWriteAll);
 
 // Proves that the run directory `dir` can be created and written (the folders it lacks made, a
 // probe file written, and both removed again), before a run starts: a run must not compute for
-// minutes to find it cannot keep its record. Throws InputError naming the directory and why.
+// minutes to find it cannot keep its record. Throws InputError naming the directory and why, also
+// when it holds an interrupted run (holds_interrupted_run): `armloop recover` first.
 void check_run_dir(const std::string& dir);
+
+// `dir` has a record.pb and no summary.json: a run whose supervisor was killed (or is running).
+bool holds_interrupted_run(const std::string& dir);
 
 // Hex SHA-256 of a file's bytes (OpenSSL). Throws InputError if it cannot be read.
 std::string sha256_file(const std::string& path);

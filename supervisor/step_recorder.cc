@@ -11,27 +11,45 @@
 
 namespace armloop::supervisor {
 
-StepRecorder::StepRecorder(const RecorderSpec& spec)
-    : spec_(spec), n_(spec.joints), gate_(spec.joints, spec.run_id, spec.torque_limit, true) {
+StepRecorder::StepRecorder(const RecorderSpec& spec, contract::Reference reference,
+                           RecordSink& sink)
+    : spec_(spec),
+      n_(spec.joints),
+      reference_(std::move(reference)),
+      sink_(&sink),
+      // Enough for the detection window after a step (held_at), never more than the run's steps.
+      window_(std::min(std::max(spec.window, spec.loss_after_steps + 4), spec.steps + 1)),
+      gate_(spec.joints, spec.run_id, spec.torque_limit, true),
+      blank_(joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{})) {
   if (n_ < 1 || n_ > kMaxJoints) {
     throw ConfigError("step recorder: joints must be 1.." + std::to_string(kMaxJoints) + ", got " +
                       std::to_string(n_));
   }
-  const std::uint64_t steps = spec_.steps;
+  if (reference_.joint_count() < n_) {
+    throw ConfigError("step recorder: the reference has " +
+                      std::to_string(reference_.joint_count()) + " joints, the record " +
+                      std::to_string(n_));
+  }
   const auto n = static_cast<std::size_t>(n_);
-  // Every step's samples, allocated once: state 0..N (N carries the last torque).
-  steps_.resize(steps + 1);
-  rows_.assign(steps * n,
-               joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{}));
-  last_command_steps_.resize((steps + 1) * n);
-  command_torques_.resize(steps * n);
+  const auto w = static_cast<std::size_t>(window_);
+  // The window's samples, allocated once.
+  steps_.resize(w);
+  rows_.assign(w * n, blank_);
+  last_command_steps_.resize(w * n);
+  command_torques_.resize(w * n);
   guard_events_.assign(n, {0, 0});
+}
+
+void StepRecorder::make_room(std::uint64_t k) {
+  while (k >= base_ + window_) hand_on();
 }
 
 void StepRecorder::take_state(const msg::PlantState& s) {
   if (released_ || s.run_id() != spec_.run_id || s.step() > spec_.steps) return;
   const std::uint64_t k = s.step();
-  StepSamples& st = steps_[k];
+  if (k < base_) return;  // handed on already
+  make_room(k);
+  StepSamples& st = steps_[ring(k)];
   st.has_state = true;
   st.payload_mass = s.payload_mass();
   st.safe_hold_mask = s.safe_hold_mask();
@@ -52,8 +70,8 @@ void StepRecorder::take_state(const msg::PlantState& s) {
       row.q_meas = s.q()[u];
       row.qdot_meas = s.qdot()[u];
     }
-    // State k reports the torque the plant applied over step k − 1.
-    if (k > 0) rows_[slot(k - 1, j)].u = s.torque_prev()[u];
+    // State k reports the torque the plant applied over step k − 1 (if that is still in flight).
+    if (k > base_) rows_[slot(k - 1, j)].u = s.torque_prev()[u];
     last_command_steps_[slot(k, j)] = s.last_command_step()[u];
     // As the plant does: a lost joint's next writer may own it.
     if (s.lost_mask() & (1u << j)) gate_.release(j + 1);
@@ -69,11 +87,20 @@ void StepRecorder::take_command(const msg::JointCommand& c, std::uint64_t writer
       plant::Rejection::kNone) {
     return;
   }
-  command_torques_[slot(c.step(), j)] = c.torque();
-  steps_[c.step()].command_mask |= 1u << j;
-  // What the controller computed for it (the record's columns).
+  // The count so far: the newest step's is the run's.
   const msg::StepDiagnostics& d = c.diagnostics();
-  JointRow& row = rows_[slot(c.step(), j)];
+  auto& [guard_step, guard_count] = guard_events_[static_cast<std::size_t>(j)];
+  if (c.step() >= guard_step) {
+    guard_step = c.step();
+    guard_count = d.guard_events();
+  }
+  const std::uint64_t k = c.step();
+  if (k < base_) return;  // its row was handed on already
+  make_room(k);
+  command_torques_[slot(k, j)] = c.torque();
+  steps_[ring(k)].command_mask |= 1u << j;
+  // What the controller computed for it (the record's columns).
+  JointRow& row = rows_[slot(k, j)];
   row.q_hat = d.q_hat_next();
   row.e_m = d.model_error();
   row.e_u = d.command_error();
@@ -82,12 +109,6 @@ void StepRecorder::take_command(const msg::JointCommand& c, std::uint64_t writer
   row.k2 = d.k2();
   row.k3 = d.k3();
   row.adapt = d.adaptation_active();
-  // The count so far: the newest step's is the run's.
-  auto& [guard_step, guard_count] = guard_events_[static_cast<std::size_t>(j)];
-  if (c.step() >= guard_step) {
-    guard_step = c.step();
-    guard_count = d.guard_events();
-  }
 }
 
 void StepRecorder::take_statistics(const msg::LoopStatistics& s) {
@@ -96,8 +117,19 @@ void StepRecorder::take_statistics(const msg::LoopStatistics& s) {
 
 // A joint the plant held is excused from commands (the record marks the gap with fault events).
 std::uint64_t StepRecorder::advance() {
+  if (released_) return recorded_;
   for (; recorded_ < end_step(); ++recorded_) {
     if (!step_complete(recorded_)) break;
+  }
+  // Hand on each complete step whose applied torque state k + 1 reported (or that the record's
+  // end leaves out), and state N's events once it came.
+  while (base_ <= spec_.steps) {
+    if (base_ < end_step()) {
+      if (!complete_in_window(base_) || !steps_[ring(base_ + 1)].has_state) break;
+    } else if (base_ < spec_.steps || !steps_[ring(base_)].has_state) {
+      break;  // diverged: finish() hands on the rest; or state N has not come
+    }
+    hand_on();
   }
   return recorded_;
 }
@@ -107,121 +139,122 @@ std::uint64_t StepRecorder::advance() {
 std::uint32_t StepRecorder::held_at(std::uint64_t k) const {
   std::uint32_t held = 0;
   const std::uint64_t window = spec_.loss_after_steps + 2;
-  const std::uint64_t last = window < spec_.steps - k ? k + window : spec_.steps;
+  std::uint64_t last = window < spec_.steps - k ? k + window : spec_.steps;
+  if (last >= base_ + window_) last = base_ + window_ - 1;
   for (std::uint64_t s = k + 1; s <= last; ++s) {
-    if (steps_[s].has_state) held |= steps_[s].safe_hold_mask;
+    if (steps_[ring(s)].has_state) held |= steps_[ring(s)].safe_hold_mask;
   }
   return held;
 }
 
-bool StepRecorder::step_complete(std::uint64_t k) const {
-  if (released_ || k >= spec_.steps) return false;
+bool StepRecorder::complete_in_window(std::uint64_t k) const {
   const std::uint32_t all = (1u << n_) - 1u;
-  const StepSamples& s = steps_[k];
+  const StepSamples& s = steps_[ring(k)];
   if (!s.has_state) return false;
   if (s.command_mask == all) return true;
   return (s.command_mask | held_at(k)) == all;
 }
 
+bool StepRecorder::step_complete(std::uint64_t k) const {
+  if (released_ || k >= spec_.steps) return false;
+  if (k < base_) return k < recorded_;
+  if (!in_window(k)) return false;
+  return complete_in_window(k);
+}
+
+std::string StepRecorder::describe(std::uint64_t k, bool has_state,
+                                   std::uint32_t command_mask) const {
+  std::string what;
+  if (!has_state) what = "state";
+  for (int j = 0; j < n_; ++j) {
+    if (!(command_mask & (1u << j))) {
+      what += (what.empty() ? "" : ", ") + std::string("command of joint ") + std::to_string(j + 1);
+    }
+  }
+  return what.empty() ? what : "step " + std::to_string(k) + ": " + what;
+}
+
 std::string StepRecorder::first_missing() const {
   if (released_) return "";
-  for (std::uint64_t k = 0; k < spec_.steps; ++k) {
-    const StepSamples& s = steps_[k];
-    std::string what;
-    if (!s.has_state) what = "state";
-    for (int j = 0; j < n_; ++j) {
-      if (!(s.command_mask & (1u << j))) {
-        what +=
-            (what.empty() ? "" : ", ") + std::string("command of joint ") + std::to_string(j + 1);
-      }
-    }
-    if (!what.empty()) return "step " + std::to_string(k) + ": " + what;
+  if (first_lost_)
+    return describe(first_lost_->step, first_lost_->has_state, first_lost_->command_mask);
+  for (std::uint64_t k = base_; k < spec_.steps; ++k) {
+    const bool seen = in_window(k);
+    const std::string what =
+        describe(k, seen && steps_[ring(k)].has_state, seen ? steps_[ring(k)].command_mask : 0u);
+    if (!what.empty()) return what;
   }
-  return steps_[spec_.steps].has_state ? "none" : "the final state";
+  return final_state_ ? "none" : "the final state";
 }
 
-RunRecord StepRecorder::take_record(const contract::Reference& reference,
-                                    std::vector<std::string> labels, std::vector<EventRow> events) {
-  if (released_) throw std::logic_error("step recorder: the record was already taken");
-  if (reference.joint_count() < n_) {
-    throw ConfigError("step recorder: the reference has " +
-                      std::to_string(reference.joint_count()) + " joints, the record " +
-                      std::to_string(n_));
-  }
-  const std::uint64_t steps = end_step();
-  RunRecord rec;
-  rec.joint_count = n_;
-  rec.steps_expected = spec_.steps;
-  rec.divergence = divergence_;
-  rec.steps.reserve(steps);
-  rec.controller = std::move(labels);
-  // The scenario's events that the run reached (a diverged run ends early), as in-process.
-  for (EventRow& e : events) {
-    if (e.step < steps) rec.events.push_back(std::move(e));
-  }
-  for (const auto& [step, count] : guard_events_) rec.guard_events.push_back(count);
-  if (run_stats_) {
-    const msg::LoopStatistics& s = *run_stats_;
-    rec.rejected = plant::rejections_of(s);
-  }
-  JointVector q_d;
-  add_fault_events(rec);
-  std::size_t kept = 0;  // rows of steps with a state, compacted in place
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    const StepSamples& s = steps_[k];
-    if (!step_complete(k)) ++rec.samples_lost;
-    if (!s.has_state) continue;  // nothing to show for this step
-    const double t = static_cast<double>(k) * spec_.dt;
-    reference.position(t, q_d);  // as sample_reference() (controller_service/joint_inputs.h) at k
-    rec.steps.push_back({k, t, s.payload_mass});
-    for (int i = 0; i < n_; ++i) {
-      JointRow& row = rows_[slot(k, i)];
-      row.q_d = q_d[i];
-      // No state k + 1 to report the applied torque: the command, limited as the plant would.
-      if (!steps_[k + 1].has_state && (s.command_mask & (1u << i))) {
-        row.u = contract::limited_torque(spec_.torque_limit, command_torques_[slot(k, i)]);
-      }
-      if (kept != slot(k, i)) rows_[kept] = row;
-      ++kept;
-    }
-  }
-  rows_.resize(kept);
-  rec.joints = std::move(rows_);
-  // The record has what it needs: the run directory's writers need the room.
-  released_ = true;
-  std::vector<StepSamples>().swap(steps_);
-  std::vector<JointRow>().swap(rows_);
-  std::vector<std::uint32_t>().swap(last_command_steps_);
-  std::vector<double>().swap(command_torques_);
-  return rec;
-}
-
-// The plant's safe-hold transitions as record events (state k reports the torque of step k − 1),
-// after the scenario's events, ordered by step.
-void StepRecorder::add_fault_events(RunRecord& rec) const {
-  std::uint32_t hold = 0, lost = 0;
-  for (std::uint64_t k = 1; k <= spec_.steps; ++k) {
-    const StepSamples& st = steps_[k];
-    if (!st.has_state) continue;
+void StepRecorder::hand_on() {
+  const std::uint64_t k = base_;
+  StepSamples& s = steps_[ring(k)];
+  // The plant's safe-hold transitions as record events (state k reports the torque of step
+  // k − 1), in step order.
+  if (k >= 1 && s.has_state) {
     const double t = static_cast<double>(k - 1) * spec_.dt;
     for (int j = 0; j < n_; ++j) {
       const std::uint32_t bit = 1u << j;
-      const bool was_lost = lost & bit, was_held = hold & bit;
-      const bool is_lost = st.lost_mask & bit, is_held = st.safe_hold_mask & bit;
+      const bool was_lost = prev_lost_ & bit, was_held = prev_hold_ & bit;
+      const bool is_lost = s.lost_mask & bit, is_held = s.safe_hold_mask & bit;
       if (is_lost && !was_lost) {
-        rec.events.push_back({k - 1, t, kJointLostEvent,
-                              static_cast<double>(last_command_steps_[slot(k, j)]), j + 1});
+        sink_->on_event({k - 1, t, kJointLostEvent,
+                         static_cast<double>(last_command_steps_[slot(k, j)]), j + 1});
       } else if (is_held && !is_lost && (was_lost || !was_held)) {
-        rec.events.push_back({k - 1, t, kHandoverEvent, 0.0, j + 1});
+        sink_->on_event({k - 1, t, kHandoverEvent, 0.0, j + 1});
       } else if (!is_held && was_held) {
-        rec.events.push_back({k - 1, t, kJointLiveEvent, 0.0, j + 1});
+        sink_->on_event({k - 1, t, kJointLiveEvent, 0.0, j + 1});
       }
     }
-    hold = st.safe_hold_mask;
-    lost = st.lost_mask;
+    prev_hold_ = s.safe_hold_mask;
+    prev_lost_ = s.lost_mask;
   }
-  std::stable_sort(rec.events.begin(), rec.events.end(),
-                   [](const EventRow& a, const EventRow& b) { return a.step < b.step; });
+  if (k < end_step()) {
+    const bool complete = complete_in_window(k);
+    if (!complete) {
+      ++samples_lost_;
+      if (!first_lost_) first_lost_ = LostStep{k, s.has_state, s.command_mask};
+    }
+    if (s.has_state) {  // else nothing to show for this step
+      const double t = static_cast<double>(k) * spec_.dt;
+      JointVector q_d;
+      reference_.position(t, q_d);  // as sample_reference() (controller_service/joint_inputs.h)
+      const bool next_state = k + 1 < base_ + window_ && steps_[ring(k + 1)].has_state;
+      for (int i = 0; i < n_; ++i) {
+        JointRow& row = rows_[slot(k, i)];
+        row.q_d = q_d[i];
+        // No state k + 1 to report the applied torque: the command, limited as the plant would.
+        if (!next_state && (s.command_mask & (1u << i))) {
+          row.u = contract::limited_torque(spec_.torque_limit, command_torques_[slot(k, i)]);
+        }
+      }
+      sink_->on_step({k, t, s.payload_mass}, &rows_[slot(k, 0)], complete);
+    }
+  }
+  // The slot is step k + window's now.
+  s = StepSamples{};
+  for (int i = 0; i < n_; ++i) {
+    rows_[slot(k, i)] = blank_;
+    last_command_steps_[slot(k, i)] = 0;
+    command_torques_[slot(k, i)] = 0;
+  }
+  ++base_;
+}
+
+void StepRecorder::finish() {
+  if (released_) throw std::logic_error("step recorder: the record was already finished");
+  advance();
+  while (base_ <= spec_.steps) hand_on();
+  released_ = true;
+  RecordEnd end;
+  end.steps_expected = spec_.steps;
+  end.end_step = end_step();
+  end.samples_lost = samples_lost_;
+  end.divergence = divergence_;
+  for (const auto& [step, count] : guard_events_) end.guard_events.push_back(count);
+  if (run_stats_) end.rejected = plant::rejections_of(*run_stats_);
+  sink_->on_end(end);
 }
 
 }  // namespace armloop::supervisor

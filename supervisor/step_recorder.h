@@ -1,4 +1,4 @@
-// The supervisor's recorder: the samples of a distributed run in, its RunRecord out
+// The supervisor's recorder: the samples of a distributed run in, its record's rows out
 // (docs/architecture.md: pure core, thin edges; the sync contract). Pure and deterministic: no
 // DDS entities, no threads, no I/O; the supervisor node takes the samples from its readers and
 // hands each one here (a command with the id of the writer that sent it), in the order taken.
@@ -19,9 +19,14 @@
 //   - the fault events from the states' masks (joint_lost, handover, joint_live, at the step
 //     whose torque they first shape, k − 1 for state k) and samples_lost (steps 0..N−1 that are
 //     not complete).
-// Every step's storage is allocated once, in the constructor; take_state, take_command,
-// take_statistics and advance never allocate. take_record moves the rows out and releases the
-// rest: samples taken afterwards are ignored.
+// It streams: each step's row goes to a RecordSink (record_sink.h) once the step is complete and
+// the next state reported its applied torque, in step order; the fault events as they are found;
+// the record's end from finish(). It keeps only a window of steps in flight (a ring of
+// RecorderSpec::window steps, allocated once in the constructor), so its memory does not depend
+// on the run's length: a sample for a step beyond the window moves it on, handing the oldest
+// steps on as they are (an incomplete one counts in samples_lost), and a sample for a step
+// already handed on is ignored. take_state, take_command, take_statistics and advance never
+// allocate (the sink may). Samples taken after finish() are ignored.
 #pragma once
 
 #include <cstddef>
@@ -35,6 +40,7 @@
 #include "plant_service/command_gate.h"
 #include "plant_service/divergence.h"
 #include "run_contract/reference.h"
+#include "supervisor/record_sink.h"
 #include "supervisor/run_record.h"
 
 namespace armloop::supervisor {
@@ -47,12 +53,16 @@ struct RecorderSpec {
   std::optional<double> torque_limit;  // the scenario's [N·m]
   std::uint64_t run_id = 0;            // samples of other runs are ignored
   plant::DivergenceBounds divergence;  // the plant's (PlantConfig::divergence)
+  // Steps in flight: how far the newest sample may run ahead of the oldest step not yet handed on
+  // (at least loss_after_steps + 4; at most N + 1 are allocated). 2048 steps: 4 s at 500 Hz.
+  std::uint64_t window = 2048;
 };
 
 class StepRecorder {
  public:
-  // Throws ConfigError if joints is not 1..kMaxJoints.
-  explicit StepRecorder(const RecorderSpec& spec);
+  // Rows go to `sink` (which must outlive the recorder) with q_d from `reference` at t = k dt.
+  // Throws ConfigError if joints is not 1..kMaxJoints or the reference has fewer joints.
+  StepRecorder(const RecorderSpec& spec, contract::Reference reference, RecordSink& sink);
 
   // A PlantState: ignored if of another run or past step N. The newest sample of a step wins.
   void take_state(const msg::PlantState& s);
@@ -63,9 +73,11 @@ class StepRecorder {
   // wins.
   void take_statistics(const msg::LoopStatistics& s);
 
-  // Advances over the steps that are complete: returns recorded().
+  // Advances over the steps that are complete, handing on each whose next state is in (and state
+  // N's events): returns recorded().
   std::uint64_t advance();
-  std::uint64_t recorded() const { return recorded_; }   // steps 0..recorded()−1 are complete
+  std::uint64_t recorded() const { return recorded_; }  // steps 0..recorded()−1 are complete
+  std::uint64_t handed_on() const { return base_; }     // steps 0..handed_on()−1 went to the sink
   bool has_final_state() const { return final_state_; }  // state N arrived
   // The first state out of the divergence bounds, if any arrived.
   const std::optional<plant::Divergence>& divergence() const { return divergence_; }
@@ -75,22 +87,20 @@ class StepRecorder {
   bool finished() const {
     return divergence_ ? recorded_ >= divergence_->step : recorded_ >= spec_.steps && final_state_;
   }
-  // State k and every joint's command k arrived, or the plant held the joints without one (false
-  // for k >= N and after take_record).
+  // State k and every joint's command k arrived, or the plant held the joints without one. Known
+  // for the steps in the window and those before recorded(); false otherwise (k >= N, a step
+  // handed on incomplete or after it, and after finish).
   bool step_complete(std::uint64_t k) const;
   // "step k: state, command of joint 2" for the first incomplete step, else "the final state" or
-  // "none" ("" after take_record).
+  // "none" ("" after finish).
   std::string first_missing() const;
   const std::optional<msg::LoopStatistics>& run_statistics() const { return run_stats_; }
 
-  // The record (once; throws std::logic_error after that): `labels` its controllers (one per
-  // joint), `events` the scenario's (first; the fault events follow, ordered by step), q_d from
-  // `reference` at t = k dt (throws ConfigError if it has fewer than n joints). It ends before a
-  // diverged state (RunRecord::divergence names it). Steps without a state are left out; where no
-  // state k + 1 reports the applied torque, u is the command limited as the plant would. The rows
-  // move out and the samples are released afterwards.
-  RunRecord take_record(const contract::Reference& reference, std::vector<std::string> labels,
-                        std::vector<EventRow> events);
+  // Hands every step not yet handed on to the sink as it is (steps without a state are left out;
+  // where no state k + 1 reports the applied torque, u is the command limited as the plant
+  // would), then the record's end (samples_lost, guard events, refused commands, divergence).
+  // Once; throws std::logic_error after that. The record ends before a diverged state.
+  void finish();
 
  private:
   // What arrived for step k, beside its rows.
@@ -100,28 +110,50 @@ class StepRecorder {
     std::uint32_t safe_hold_mask = 0, lost_mask = 0;  // PlantState's, as of state k
     std::uint32_t command_mask = 0;                   // bit j: joint j+1's command arrived
   };
+  // The first step handed on incomplete (first_missing names it).
+  struct LostStep {
+    std::uint64_t step = 0;
+    bool has_state = false;
+    std::uint32_t command_mask = 0;
+  };
 
-  // Index of joint j (0-based) at step k in the step-major per-joint arrays.
+  std::size_t ring(std::uint64_t k) const { return static_cast<std::size_t>(k % window_); }
+  // Index of joint j (0-based) at step k in the ring's per-joint arrays.
   std::size_t slot(std::uint64_t k, int j) const {
-    return static_cast<std::size_t>(k) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j);
+    return ring(k) * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j);
   }
+  bool in_window(std::uint64_t k) const { return k >= base_ && k < base_ + window_; }
+  // Hands on the oldest steps until step k fits in the window.
+  void make_room(std::uint64_t k);
+  // Hands step base_ on (its row if it has a state and is before end_step(), state base_'s fault
+  // events) and frees its slot.
+  void hand_on();
+  bool complete_in_window(std::uint64_t k) const;
   std::uint32_t held_at(std::uint64_t k) const;
-  void add_fault_events(RunRecord& rec) const;
+  std::string describe(std::uint64_t k, bool has_state, std::uint32_t command_mask) const;
 
   RecorderSpec spec_;
   int n_;
+  contract::Reference reference_;
+  RecordSink* sink_;
+  std::uint64_t window_;
   plant::CommandGate gate_;
-  std::vector<StepSamples> steps_;                 // 0..N
-  std::vector<JointRow> rows_;                     // N x n, step-major: the record's rows
-  std::vector<std::uint32_t> last_command_steps_;  // (N + 1) x n: PlantState.last_command_step
-  std::vector<double> command_torques_;            // N x n: the commanded torque [N·m]
+  std::vector<StepSamples> steps_;                 // window_ steps
+  std::vector<JointRow> rows_;                     // window_ x n, step-major: the rows in flight
+  std::vector<std::uint32_t> last_command_steps_;  // window_ x n: PlantState.last_command_step
+  std::vector<double> command_torques_;            // window_ x n: the commanded torque [N·m]
+  JointRow blank_;                                 // a row before any sample
   // Per joint: the step of the newest diagnostics taken, and its guard-event count.
   std::vector<std::pair<std::uint64_t, std::uint64_t>> guard_events_;
   std::optional<msg::LoopStatistics> run_stats_;
   std::optional<plant::Divergence> divergence_;  // the earliest state out of bounds
   std::uint64_t recorded_ = 0;                   // steps 0..recorded_−1 are complete
+  std::uint64_t base_ = 0;                       // steps 0..base_−1 were handed on
+  std::uint64_t samples_lost_ = 0;               // of the steps handed on
+  std::optional<LostStep> first_lost_;
+  std::uint32_t prev_hold_ = 0, prev_lost_ = 0;  // the masks of the newest state handed on
   bool final_state_ = false;
-  bool released_ = false;  // take_record ran: the samples are gone
+  bool released_ = false;  // finish ran
 };
 
 }  // namespace armloop::supervisor

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <random>
 #include <string>
@@ -19,6 +20,7 @@
 #include "controller_service/controller_setup.h"
 #include "controller_service/weights_io.h"
 #include "supervisor/peer_table.h"
+#include "supervisor/record_stream.h"
 #include "supervisor/run_config.h"
 #include "supervisor/run_finish.h"
 #include "supervisor/step_progress.h"
@@ -56,7 +58,7 @@ class SupervisorRun {
     spec.torque_limit = cfg_.torque_limit;
     spec.run_id = run_id_;
     spec.divergence = cfg_.plant.divergence;
-    recorder_ = std::make_unique<StepRecorder>(spec);  // every step's storage, allocated once
+    spec_ = spec;  // the recorder starts with the run (open_record)
   }
 
   int run() {
@@ -138,8 +140,41 @@ class SupervisorRun {
 
   bool drain() { return io_.drain(*recorder_); }
 
+  std::string run_dir() const { return o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir; }
+
+  // record.pb streamed from the start (docs/faults.md, "Durable records"): the header (with the
+  // scenario's text, for `armloop recover`) and the scenario's events now, each step as the
+  // recorder hands it on, flushed after every batch. A previous run's files in the directory go:
+  // they would pass for this run's. Throws InputError.
+  void open_record() {
+    const std::string dir = run_dir();
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    for (const char* f : {"summary.json", "record.csv", "events.csv"}) {
+      std::filesystem::remove(dir + "/" + f, ec);
+    }
+    std::vector<std::string> labels;
+    for (const auto& c : cfg_.controllers) labels.push_back(c.label());
+    RecordInfo info = record_info(cfg_, o_.mode, labels);
+    info.scenario_text = text_;
+    info.source_path = o_.scenario_path;
+    info.seed_override = o_.seed;
+    info.run_id = run_id_;
+    stream_ = std::make_unique<RecordStreamWriter>(dir + "/record.pb", info);
+    for (const EventRow& e : events_) stream_->on_event(e);
+    stream_->flush();
+    // The window's storage, allocated once.
+    recorder_ = std::make_unique<StepRecorder>(spec_, cfg_.reference, *stream_);
+  }
+
   // Receives until the plant is done and every sample is in (or the run failed).
   bool record(std::string& why) {
+    try {
+      open_record();
+    } catch (const InputError& e) {
+      why = e.what();
+      return false;
+    }
     auto last_sample = Clock::now();
     StepProgress progress(cfg_.steps, StepProgress::for_stderr(StepProgress::Output::kLog),
                           "supervisor");
@@ -151,6 +186,12 @@ class SupervisorRun {
       if (drain()) last_sample = Clock::now();
       poll_status();
       const std::uint64_t recorded = recorder_->advance();
+      try {
+        stream_->flush();  // what was handed on reaches the kernel: a kill keeps it
+      } catch (const InputError& e) {
+        why = e.what();
+        return false;
+      }
       progress.reached(recorded);
       const bool plant_done = peers_.plant_done();
       // Every step and state N; or, when a state was out of bounds, every step before it (the
@@ -189,12 +230,6 @@ class SupervisorRun {
     io_.take_checkpoints();
   }
 
-  RunRecord take_record() {
-    std::vector<std::string> labels;
-    for (const auto& c : cfg_.controllers) labels.push_back(c.label());
-    return recorder_->take_record(cfg_.reference, std::move(labels), events_);
-  }
-
   RunTiming timing(double wall) const {
     RunTiming t;
     t.wall_time_s = wall;
@@ -210,21 +245,32 @@ class SupervisorRun {
     return t;
   }
 
+  // The rest of the steps and the footer into record.pb; the run directory's other files and
+  // the metrics are made from that file, read back row by row (finish_streamed_run).
   int write(double wall, const std::string& failure) {
-    const std::string dir = o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir;
-    const RunRecord rec = take_record();  // the samples go: the run directory's writers need room
-    const std::uint32_t recorded = static_cast<std::uint32_t>(rec.steps.size());
+    const std::string dir = run_dir();
+    RunRecord rec;
     RunEnd end;
-    end.failure = failure;
-    end.interrupted = stop_requested();
-    if (end.failure.empty() && !rec.divergence && rec.steps.size() < cfg_.steps) {
-      end.failure = "the record ends at step " + std::to_string(rec.steps.size()) + " of " +
-                    std::to_string(cfg_.steps);
-    }
+    std::uint32_t recorded = 0;
     Verdict verdict;
     try {
-      verdict = finish_run(dir, cfg_, o_.mode, rec, timing(wall), end, o_.figures,
-                           [&](const std::string& d) { write_checkpoints(d); });
+      if (!recorder_) throw InputError(failure);  // record.pb could not be made
+      recorder_->finish();
+      stream_.reset();
+      const auto end_of = [&](const RecordFile& file) {
+        const RunRecord& r = file.record;
+        recorded = static_cast<std::uint32_t>(r.steps_recorded());
+        end.failure = failure;
+        end.interrupted = stop_requested();
+        if (end.failure.empty() && !r.divergence && r.steps_recorded() < cfg_.steps) {
+          end.failure = "the record ends at step " + std::to_string(r.steps_recorded()) + " of " +
+                        std::to_string(cfg_.steps);
+        }
+        return end;
+      };
+      verdict = finish_streamed_run(
+          dir, cfg_, o_.mode, timing(wall), end_of, o_.figures,
+          [&](const std::string& d) { write_checkpoints(d); }, rec);
     } catch (const InputError& e) {
       spdlog::error("supervisor: {}", e.what());
       status_.publish(msg::PARTICIPANT_FAILED, run_id_, recorded, e.what());
@@ -278,9 +324,11 @@ class SupervisorRun {
   dds::StatusPublisher status_;
   std::uint64_t run_id_ = 0;
   SupervisorEndpoints io_;
-  PeerTable peers_;                         // the plant's and the controllers' status
-  std::unique_ptr<StepRecorder> recorder_;  // samples -> the record's rows
-  std::vector<EventRow> events_;            // the scenario's, as published
+  PeerTable peers_;  // the plant's and the controllers' status
+  RecorderSpec spec_;
+  std::unique_ptr<RecordStreamWriter> stream_;  // record.pb
+  std::unique_ptr<StepRecorder> recorder_;      // samples -> the record's rows -> stream_
+  std::vector<EventRow> events_;                // the scenario's, as published
 };
 
 }  // namespace

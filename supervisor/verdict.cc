@@ -140,7 +140,7 @@ Verdict judge_run(const RunConfig& cfg, const RunRecord& record, const RunMetric
       degraded = true;
     }
   }
-  if (timing.loop && !record.steps.empty()) {
+  if (timing.loop && record.steps_recorded() > 0) {
     const double share =
         static_cast<double>(timing.loop->missed_deadlines) / static_cast<double>(cfg.steps);
     if (share > x.max_missed_deadline_share) {

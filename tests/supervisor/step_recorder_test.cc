@@ -1,5 +1,6 @@
 // StepRecorder: the record the supervisor makes of a distributed run's samples — the rows, the
-// plant's gate replayed, which steps are complete or excused, the fault events, samples_lost.
+// plant's gate replayed, which steps are complete or excused, the fault events, samples_lost —
+// handed on step by step to a sink (here a RecordCollector) from a window of steps in flight.
 #include "supervisor/step_recorder.h"
 
 #include <gtest/gtest.h>
@@ -116,19 +117,48 @@ std::vector<std::string> labels(int joints) {
   return l;
 }
 
-RunRecord take(StepRecorder& r, int joints, std::vector<EventRow> events = {}) {
-  return r.take_record(reference(joints), labels(joints), std::move(events));
+// A recorder and the record it hands on, kept in memory.
+struct Recording {
+  explicit Recording(const RecorderSpec& s)
+      : sink(s.joints, labels(s.joints), {}), r(s, reference(s.joints), sink) {}
+  RecordCollector sink;
+  StepRecorder r;
+};
+
+// The record: the recorder finished, the scenario's `events` first (as the supervisor's file
+// reader orders them).
+RunRecord take(Recording& t, int joints, std::vector<EventRow> events = {}) {
+  t.r.finish();
+  EXPECT_TRUE(t.sink.ended());
+  RunRecord rec = t.sink.take(0);
+  EXPECT_EQ(rec.joint_count, joints);
+  const std::uint64_t end = rec.divergence ? rec.divergence->step : rec.steps_expected;
+  rec.events = record_events(std::move(events), std::move(rec.events), end);
+  return rec;
 }
 
+// Takes the rows and throws them away, allocating nothing.
+struct NullSink : RecordSink {
+  void on_step(const StepRow& step, const JointRow*, bool complete) override {
+    last_step = step.step;
+    ++steps;
+    if (!complete) ++incomplete;
+  }
+  void on_event(const EventRow&) override { ++events; }
+  void on_end(const RecordEnd& e) override { end = e.end_step; }
+  std::uint64_t last_step = 0, steps = 0, incomplete = 0, events = 0, end = 0;
+};
+
 TEST(StepRecorder, ACompleteRunGivesTheRowsOfItsSamples) {
-  StepRecorder r(spec(3, 2));
+  Recording t(spec(3, 2));
+  StepRecorder& r = t.r;
   take_run(r, 3, 2);
   EXPECT_EQ(r.advance(), 3u);
   EXPECT_EQ(r.recorded(), 3u);
   EXPECT_TRUE(r.has_final_state());
   EXPECT_EQ(r.first_missing(), "none");
   const contract::Reference ref = reference(2);
-  const RunRecord rec = r.take_record(ref, labels(2), {{1, kDt, "payload", 2.0, 0}});
+  const RunRecord rec = take(t, 2, {{1, kDt, "payload", 2.0, 0}});
   EXPECT_EQ(rec.joint_count, 2);
   EXPECT_EQ(rec.steps_expected, 3u);
   EXPECT_EQ(rec.samples_lost, 0u);
@@ -167,7 +197,8 @@ TEST(StepRecorder, ACompleteRunGivesTheRowsOfItsSamples) {
 }
 
 TEST(StepRecorder, AMissingCommandLeavesItsStepIncompleteAndLost) {
-  StepRecorder r(spec(3, 2));
+  Recording t(spec(3, 2));
+  StepRecorder& r = t.r;
   for (std::uint64_t k = 0; k <= 3; ++k) {
     r.take_state(state(k));
     if (k == 3) break;
@@ -179,7 +210,7 @@ TEST(StepRecorder, AMissingCommandLeavesItsStepIncompleteAndLost) {
   EXPECT_FALSE(r.step_complete(1));
   EXPECT_TRUE(r.step_complete(2));
   EXPECT_EQ(r.first_missing(), "step 1: command of joint 2");
-  const RunRecord rec = take(r, 2);
+  const RunRecord rec = take(t, 2);
   EXPECT_EQ(rec.samples_lost, 1u);
   ASSERT_EQ(rec.steps.size(), 3u);  // its state is there: the step's row is kept
   const JointRow& row = rec.at(1, 1);
@@ -193,7 +224,8 @@ TEST(StepRecorder, AMissingCommandLeavesItsStepIncompleteAndLost) {
 }
 
 TEST(StepRecorder, FirstMissingNamesTheStateTheCommandsAndTheFinalState) {
-  StepRecorder r(spec(2, 2));
+  Recording t(spec(2, 2));
+  StepRecorder& r = t.r;
   EXPECT_EQ(r.first_missing(), "step 0: state, command of joint 1, command of joint 2");
   EXPECT_EQ(r.advance(), 0u);
   r.take_state(state(0));
@@ -210,7 +242,8 @@ TEST(StepRecorder, FirstMissingNamesTheStateTheCommandsAndTheFinalState) {
 }
 
 // Joint 2's command of step 2 never comes; the plant holds joint 2 from state `held_from` on.
-RunRecord run_with_joint_2_held_from(std::uint64_t held_from, StepRecorder& r) {
+RunRecord run_with_joint_2_held_from(std::uint64_t held_from, Recording& t) {
+  StepRecorder& r = t.r;
   for (std::uint64_t k = 0; k <= 10; ++k) {
     r.take_state(state(k, k >= held_from && k < 9 ? 0b10u : 0u));
     if (k == 10) break;
@@ -218,25 +251,28 @@ RunRecord run_with_joint_2_held_from(std::uint64_t held_from, StepRecorder& r) {
     if (k != 2) r.take_command(command(2, k, torque(k, 1)), kOwner + 1);
   }
   r.advance();
-  return take(r, 2);
+  return take(t, 2);
 }
 
 TEST(StepRecorder, AJointThePlantHeldIsExcusedFromItsCommands) {
   {
-    StepRecorder r(spec(10, 2));
-    const RunRecord rec = run_with_joint_2_held_from(7, r);  // 2 + loss_after_steps + 2
+    Recording t(spec(10, 2));
+    StepRecorder& r = t.r;
+    const RunRecord rec = run_with_joint_2_held_from(7, t);  // 2 + loss_after_steps + 2
     EXPECT_EQ(r.recorded(), 10u);
     EXPECT_EQ(rec.samples_lost, 0u);
   }
   {
-    StepRecorder r(spec(10, 2));
-    const RunRecord rec = run_with_joint_2_held_from(8, r);  // past the window
+    Recording t(spec(10, 2));
+    StepRecorder& r = t.r;
+    const RunRecord rec = run_with_joint_2_held_from(8, t);  // past the window
     EXPECT_EQ(r.recorded(), 2u);
     EXPECT_EQ(rec.samples_lost, 1u);
   }
   {
     // A state is never excused.
-    StepRecorder r(spec(3, 1));
+    Recording t(spec(3, 1));
+    StepRecorder& r = t.r;
     r.take_state(state(0));
     r.take_command(command(1, 0, 1.0), kOwner);
     r.take_state(state(2, 0b1u));
@@ -244,12 +280,13 @@ TEST(StepRecorder, AJointThePlantHeldIsExcusedFromItsCommands) {
     EXPECT_EQ(r.advance(), 1u);
     EXPECT_FALSE(r.step_complete(1));
     EXPECT_TRUE(r.step_complete(2));  // no command, but held in state 3
-    EXPECT_EQ(take(r, 1).samples_lost, 1u);
+    EXPECT_EQ(take(t, 1).samples_lost, 1u);
   }
 }
 
 TEST(StepRecorder, SafeHoldTransitionsBecomeEventsAtTheStepBeforeAfterTheScenarios) {
-  StepRecorder r(spec(6, 3));
+  Recording t(spec(6, 3));
+  StepRecorder& r = t.r;
   constexpr std::uint32_t kJ1 = 0b001u, kJ2 = 0b010u, kJ3 = 0b100u;
   for (std::uint64_t k = 0; k <= 6; ++k) {
     // Joint 1 lost, handed back over, live; joint 2 lost, then live at once; joint 3 handed
@@ -262,7 +299,7 @@ TEST(StepRecorder, SafeHoldTransitionsBecomeEventsAtTheStepBeforeAfterTheScenari
     if (k < 6) take_commands(r, k, 3);
   }
   const RunRecord rec =
-      take(r, 3, {{1, 1 * kDt, "payload", 1.5, 0}, {4, 4 * kDt, "payload", 0.0, 0}});
+      take(t, 3, {{1, 1 * kDt, "payload", 1.5, 0}, {4, 4 * kDt, "payload", 0.0, 0}});
   const std::vector<std::tuple<std::uint64_t, double, std::string, double, int>> expected = {
       {0, 0.0, kHandoverEvent, 0, 3},      {1, 1 * kDt, "payload", 1.5, 0},
       {1, 1 * kDt, kJointLostEvent, 0, 1}, {1, 1 * kDt, kJointLiveEvent, 0, 3},
@@ -277,7 +314,8 @@ TEST(StepRecorder, SafeHoldTransitionsBecomeEventsAtTheStepBeforeAfterTheScenari
 }
 
 TEST(StepRecorder, TheGateRefusesAnotherWritersCommandForAnOwnedJoint) {
-  StepRecorder r(spec(3, 2));
+  Recording t(spec(3, 2));
+  StepRecorder& r = t.r;
   for (std::uint64_t k = 0; k <= 3; ++k) r.take_state(state(k));
   for (std::uint64_t k = 0; k < 3; ++k) {
     r.take_command(command(2, k, torque(k, 1)), kOwner + 1);
@@ -288,7 +326,7 @@ TEST(StepRecorder, TheGateRefusesAnotherWritersCommandForAnOwnedJoint) {
   EXPECT_EQ(r.advance(), 1u);
   EXPECT_FALSE(r.step_complete(1));
   EXPECT_EQ(r.first_missing(), "step 1: command of joint 1");
-  const RunRecord rec = take(r, 2);
+  const RunRecord rec = take(t, 2);
   EXPECT_EQ(rec.samples_lost, 1u);
   EXPECT_TRUE(std::isnan(rec.at(1, 0).q_hat));  // the intruder's diagnostics are not recorded
   EXPECT_EQ(rec.at(2, 0).q_hat, q_hat(2, 0));
@@ -296,7 +334,8 @@ TEST(StepRecorder, TheGateRefusesAnotherWritersCommandForAnOwnedJoint) {
 }
 
 TEST(StepRecorder, ALostJointPassesToItsNextWriter) {
-  StepRecorder r(spec(3, 1));
+  Recording t(spec(3, 1));
+  StepRecorder& r = t.r;
   r.take_state(state(0));
   r.take_command(command(1, 0, 1.0), kOwner);
   r.take_state(state(1, 0b1u, 0b1u));                    // lost: the gate releases it
@@ -305,13 +344,14 @@ TEST(StepRecorder, ALostJointPassesToItsNextWriter) {
   r.take_state(state(2, 0b1u));
   r.take_state(state(3, 0b1u));
   EXPECT_EQ(r.advance(), 3u);  // step 2 is excused: held
-  const RunRecord rec = take(r, 1);
+  const RunRecord rec = take(t, 1);
   EXPECT_EQ(rec.at(1, 0).q_hat, value(500.0, 1, 0));
   EXPECT_TRUE(std::isnan(rec.at(2, 0).q_hat));
 }
 
 TEST(StepRecorder, TheGateRefusesWhatThePlantWould) {
-  StepRecorder r(spec(2, 2));
+  Recording t(spec(2, 2));
+  StepRecorder& r = t.r;
   r.take_state(state(0));
   r.take_state(state(1));
   r.take_state(state(2));
@@ -332,7 +372,8 @@ TEST(StepRecorder, TheGateRefusesWhatThePlantWould) {
 }
 
 TEST(StepRecorder, IgnoresAnotherRunsSamples) {
-  StepRecorder r(spec(1, 1));
+  Recording t(spec(1, 1));
+  StepRecorder& r = t.r;
   r.take_state(state(0, 0, 0, kRun + 1));
   r.take_state(state(1, 0, 0, kRun + 1));
   r.take_command(command(1, 0, 1.0, 10.0, kRun + 1), kOwner);
@@ -350,33 +391,35 @@ TEST(StepRecorder, IgnoresAnotherRunsSamples) {
   r.take_command(command(1, 0, 1.0), kIntruder);
   r.take_state(state(0));
   EXPECT_EQ(r.advance(), 1u);
-  const RunRecord rec = take(r, 1);
+  const RunRecord rec = take(t, 1);
   EXPECT_EQ(rec.steps.size(), 1u);
   EXPECT_EQ(rec.at(0, 0).q, q_true(0, 0));
 }
 
 TEST(StepRecorder, IgnoresAStateBeyondTheLastStep) {
-  StepRecorder r(spec(2, 1));
+  Recording t(spec(2, 1));
+  StepRecorder& r = t.r;
   take_run(r, 1, 1);  // states 0, 1 and command 0
   r.take_command(command(1, 1, 2.0), kOwner);
   r.take_state(state(3, 0b1u, 0b1u));
   EXPECT_FALSE(r.has_final_state());
   EXPECT_EQ(r.first_missing(), "the final state");
-  const RunRecord rec = take(r, 1);
+  const RunRecord rec = take(t, 1);
   EXPECT_TRUE(rec.events.empty());  // its masks are not read
   EXPECT_EQ(rec.at(1, 0).u, 2.0);   // no state 2: the commanded torque, not state 3's
   EXPECT_EQ(rec.at(0, 0).u, torque_prev(1, 0));
 }
 
 TEST(StepRecorder, StepsWithoutAStateAreLeftOutOfTheRows) {
-  StepRecorder r(spec(4, 2));
+  Recording t(spec(4, 2));
+  StepRecorder& r = t.r;
   for (std::uint64_t k = 0; k <= 4; ++k) {
     if (k != 2) r.take_state(state(k));
     if (k < 4) take_commands(r, k, 2);
   }
   EXPECT_EQ(r.advance(), 2u);
   EXPECT_EQ(r.first_missing(), "step 2: state");
-  const RunRecord rec = take(r, 2);
+  const RunRecord rec = take(t, 2);
   EXPECT_EQ(rec.samples_lost, 1u);
   ASSERT_EQ(rec.steps.size(), 3u);
   ASSERT_EQ(rec.joints.size(), 6u);
@@ -393,14 +436,15 @@ TEST(StepRecorder, StepsWithoutAStateAreLeftOutOfTheRows) {
 }
 
 TEST(StepRecorder, WithoutTheFinalStateTheLastStepHasTheLimitedCommand) {
-  StepRecorder r(spec(2, 3));
+  Recording t(spec(2, 3));
+  StepRecorder& r = t.r;
   take_run(r, 1, 3);  // states 0, 1 and the commands of step 0
   r.take_command(command(1, 1, 4.5), kOwner);
   r.take_command(command(2, 1, -kLimit), kOwner + 1);  // at the limit: the plant applies it
   EXPECT_EQ(r.advance(), 1u);
   EXPECT_FALSE(r.has_final_state());
   EXPECT_EQ(r.first_missing(), "step 1: command of joint 3");
-  const RunRecord rec = take(r, 3);
+  const RunRecord rec = take(t, 3);
   EXPECT_EQ(rec.samples_lost, 1u);
   ASSERT_EQ(rec.steps.size(), 2u);
   EXPECT_EQ(rec.at(1, 0).u, 4.5);
@@ -410,7 +454,8 @@ TEST(StepRecorder, WithoutTheFinalStateTheLastStepHasTheLimitedCommand) {
 }
 
 TEST(StepRecorder, TheRejectedCountsComeFromThePlantRunStatistics) {
-  StepRecorder r(spec(1, 1));
+  Recording t(spec(1, 1));
+  StepRecorder& r = t.r;
   take_run(r, 1, 1);
   msg::LoopStatistics st;
   st.participant("plant-run");
@@ -428,7 +473,7 @@ TEST(StepRecorder, TheRejectedCountsComeFromThePlantRunStatistics) {
   r.take_statistics(st);
   ASSERT_TRUE(r.run_statistics());
   EXPECT_EQ(r.run_statistics()->latency_p50_us(), 250.0);
-  const RunRecord rec = take(r, 1);
+  const RunRecord rec = take(t, 1);
   const std::vector<std::pair<std::string, std::uint64_t>> expected = {
       {"wrong_run", 1}, {"joint", 2},  {"non_finite", 3},    {"over_limit", 4},
       {"stale", 5},     {"future", 6}, {"foreign_writer", 7}};
@@ -437,7 +482,8 @@ TEST(StepRecorder, TheRejectedCountsComeFromThePlantRunStatistics) {
 }
 
 TEST(StepRecorder, GuardEventsKeepTheNewestStepsCount) {
-  StepRecorder r(spec(3, 2));
+  Recording t(spec(3, 2));
+  StepRecorder& r = t.r;
   auto c = command(1, 0, 1.0);
   for (std::uint64_t k = 0; k < 3; ++k) {
     c = command(1, k, 1.0);
@@ -449,7 +495,7 @@ TEST(StepRecorder, GuardEventsKeepTheNewestStepsCount) {
   r.take_command(c, kIntruder);  // refused
   c.diagnostics().guard_events(6);
   r.take_command(c, kOwner);  // step 2 again, from the owner: the newest
-  const RunRecord rec = take(r, 2);
+  const RunRecord rec = take(t, 2);
   EXPECT_EQ(rec.guard_events, (std::vector<std::uint64_t>{6, 0}));  // joint 2 sent nothing
 }
 
@@ -464,7 +510,11 @@ TEST(StepRecorder, TakingSamplesDoesNotAllocate) {
   msg::LoopStatistics st;
   st.participant("plant-run");
   st.run_id(kRun);
-  StepRecorder r(spec(kSteps, 3));
+  // A window smaller than the run: its slots are reused.
+  RecorderSpec sp = spec(kSteps, 3);
+  sp.window = 12;
+  NullSink sink;
+  StepRecorder r(sp, reference(3), sink);
   const std::uint64_t before = armloop::testing::allocations();
   for (std::uint64_t k = 0; k <= kSteps; ++k) {
     r.take_state(states[k]);
@@ -479,28 +529,116 @@ TEST(StepRecorder, TakingSamplesDoesNotAllocate) {
   EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(complete);
   EXPECT_EQ(r.recorded(), kSteps);
+  EXPECT_EQ(r.handed_on(), kSteps + 1);  // every step, and state N's events
+  EXPECT_EQ(sink.steps, kSteps);
+  EXPECT_EQ(sink.events, 3u);  // joint 3 lost at step 20, handed over at 24, live at 29
+}
+
+// What the supervisor streams: a step goes to the sink once it is complete and the next state
+// reported its torque, in step order, not at the end.
+TEST(StepRecorder, HandsEachStepOnOnceTheNextStateIsIn) {
+  NullSink sink;
+  StepRecorder r(spec(100, 2), reference(2), sink);
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    r.take_state(state(k));
+    take_commands(r, k, 2);
+  }
+  EXPECT_EQ(r.advance(), 10u);
+  EXPECT_EQ(r.handed_on(), 9u);  // step 9 waits for state 10's torque
+  EXPECT_EQ(sink.steps, 9u);
+  EXPECT_EQ(sink.last_step, 8u);
+  r.take_state(state(10));
+  r.advance();
+  EXPECT_EQ(sink.steps, 10u);
+  EXPECT_EQ(sink.end, 0u);  // not ended
+}
+
+// The window bounds what is in flight: its memory does not depend on the run's length. The rows
+// of a run far longer than the window are those of an unbounded one.
+TEST(StepRecorder, AWindowShorterThanTheRunGivesTheSameRecord) {
+  constexpr std::uint64_t kSteps = 300;
+  RecorderSpec large = spec(kSteps, 2);
+  large.divergence = {1e9, 1e9};  // the test's states grow with k
+  RecorderSpec small = large;
+  small.window = 8;
+  Recording a(small), b(large);
+  for (Recording* t : {&a, &b}) {
+    for (std::uint64_t k = 0; k <= kSteps; ++k) {
+      t->r.take_state(state(k, k >= 100 && k < 110 ? 0b10u : 0u, k >= 100 && k < 105 ? 0b10u : 0u));
+      if (k >= kSteps) continue;
+      if (k != 200) t->r.take_command(command(1, k, torque(k, 0)), kOwner);
+      if (k < 99 || k >= 110) t->r.take_command(command(2, k, torque(k, 1)), kOwner + 1);
+      t->r.advance();
+    }
+  }
+  const RunRecord ra = take(a, 2), rb = take(b, 2);
+  ASSERT_EQ(ra.steps.size(), rb.steps.size());
+  ASSERT_EQ(ra.steps.size(), kSteps);
+  for (std::size_t i = 0; i < ra.joints.size(); ++i) {
+    const JointRow &x = ra.joints[i], &y = rb.joints[i];
+    EXPECT_EQ(std::tie(x.q, x.u, x.q_d), std::tie(y.q, y.u, y.q_d)) << "row " << i;
+    EXPECT_EQ(std::isnan(x.q_hat), std::isnan(y.q_hat)) << "row " << i;
+  }
+  EXPECT_EQ(ra.samples_lost, rb.samples_lost);
+  // Step 200; and 109, joint 2's last missing command, which no later state excuses (the
+  // plant's hold ends at state 110).
+  EXPECT_EQ(ra.samples_lost, 2u);
+  ASSERT_EQ(ra.events.size(), 3u);
+  EXPECT_EQ(ra.events[0].kind, kJointLostEvent);
+  EXPECT_EQ(ra.events[0].step, 99u);
+}
+
+// A step that stays incomplete is handed on as it is when a sample a window later comes; later
+// samples for it are ignored.
+TEST(StepRecorder, AnIncompleteStepIsGivenUpWhenTheWindowMovesOn) {
+  RecorderSpec sp = spec(40, 2);
+  sp.window = 8;
+  Recording t(sp);
+  StepRecorder& r = t.r;
+  for (std::uint64_t k = 0; k <= 12; ++k) {
+    r.take_state(state(k));
+    r.take_command(command(1, k, torque(k, 0)), kOwner);
+    if (k != 3) r.take_command(command(2, k, torque(k, 1)), kOwner + 1);
+    r.advance();
+  }
+  EXPECT_EQ(r.recorded(), 3u);
+  EXPECT_EQ(r.handed_on(), 12u);  // step 3 given up when step 11 came, then 4..11 complete
+  EXPECT_EQ(r.first_missing(), "step 3: command of joint 2");
+  r.take_command(command(2, 3, torque(3, 1)), kOwner + 1);  // too late: ignored
+  EXPECT_FALSE(r.step_complete(3));
+  for (std::uint64_t k = 13; k <= 40; ++k) {
+    r.take_state(state(k));
+    if (k < 40) take_commands(r, k, 2);
+  }
+  const RunRecord rec = take(t, 2);
+  EXPECT_EQ(rec.samples_lost, 1u);
+  ASSERT_EQ(rec.steps.size(), 40u);
+  EXPECT_TRUE(std::isnan(rec.at(3, 1).q_hat));
+  EXPECT_EQ(rec.at(3, 1).u, torque_prev(4, 1));
+  EXPECT_EQ(rec.at(4, 1).q_hat, q_hat(4, 1));
 }
 
 TEST(StepRecorder, TheRecordIsTakenOnce) {
-  StepRecorder r(spec(2, 1));
+  Recording t(spec(2, 1));
+  StepRecorder& r = t.r;
   take_run(r, 2, 1);
   EXPECT_EQ(r.advance(), 2u);
-  EXPECT_EQ(take(r, 1).steps.size(), 2u);
+  EXPECT_EQ(take(t, 1).steps.size(), 2u);
   r.take_state(state(0));  // ignored: the samples are gone
   r.take_command(command(1, 0, 1.0), kOwner);
   EXPECT_EQ(r.recorded(), 2u);  // what the node still reports
   EXPECT_TRUE(r.has_final_state());
   EXPECT_FALSE(r.step_complete(0));
   EXPECT_EQ(r.first_missing(), "");
-  EXPECT_THROW(take(r, 1), std::logic_error);
+  EXPECT_THROW(take(t, 1), std::logic_error);
 }
 
 TEST(StepRecorder, RefusesAJointCountItCannotCarryAndAShortReference) {
-  EXPECT_THROW(StepRecorder{spec(1, 0)}, ConfigError);
-  EXPECT_THROW(StepRecorder{spec(1, kMaxJoints + 1)}, ConfigError);
-  EXPECT_NO_THROW(StepRecorder{spec(1, kMaxJoints)});
-  StepRecorder s(spec(1, 2));
-  EXPECT_THROW(s.take_record(reference(1), labels(2), {}), ConfigError);
+  NullSink sink;
+  EXPECT_THROW(StepRecorder(spec(1, 0), reference(1), sink), ConfigError);
+  EXPECT_THROW(StepRecorder(spec(1, kMaxJoints + 1), reference(kMaxJoints + 1), sink), ConfigError);
+  EXPECT_NO_THROW(StepRecorder(spec(1, kMaxJoints), reference(kMaxJoints), sink));
+  EXPECT_THROW(StepRecorder(spec(1, 2), reference(1), sink), ConfigError);
 }
 
 }  // namespace
