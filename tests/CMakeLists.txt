@@ -217,10 +217,13 @@ add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
 # Over shared memory, processes killed by SIGKILL: the launcher leaves no Fast DDS file in
 # /dev/shm (a private one where a mount namespace may be made).
 add_test(NAME faults_shm_clean COMMAND ${faults_test} shm_clean 97)
+# kill -9 of the supervisor at 20, 50 and 80 % of a lockstep run: the streamed record.pb,
+# recovered (`armloop recover`), holds every step up to 1 s before the kill, as in-process.
+add_test(NAME faults_supervisor_kill_record COMMAND ${faults_test} supervisor_kill_record 113)
 set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window
                      faults_restart_delays faults_restart_delays_loaded faults_plant_kill
                      faults_supervisor_kill faults_plant_restart faults_shm_clean
-                     PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
+                     faults_supervisor_kill_record PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
 # record is the in-process one), each counted under its reason.
 add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93)

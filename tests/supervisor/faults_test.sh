@@ -25,6 +25,11 @@
 #   shm_clean DOMAIN       lockstep runs over shared memory (the default profile) with a process
 #                 killed by SIGKILL (a scripted controller kill and restart, a controller and the
 #                 supervisor killed by PID): no Fast DDS file of the run is left in /dev/shm
+#   supervisor_kill_record DOMAIN  SIGKILL of the supervisor at 20, 50 and 80 % of a lockstep run
+#                 over shared memory (docs/faults.md, "Durable records"): the directory is refused
+#                 as --out until recovered; `armloop recover` gives the summary (verdict
+#                 interrupted) of at least every step the plant made up to 1 s before the kill,
+#                 each equal to the in-process run's (`armloop diff`); no Fast DDS file left
 set -euo pipefail
 build=$1
 src=$2
@@ -34,7 +39,7 @@ shift 3
 # only this test's processes write there, so "nothing left" is exact); else, or with
 # ARMLOOP_SHM_HOST=1, in the host's, where it counts only new files no live process maps or holds
 # open (another bench's process killed meanwhile would count too).
-if [[ $case_name == shm_clean && -z ${ARMLOOP_PRIVATE_SHM:-} && -z ${ARMLOOP_SHM_HOST:-} ]] \
+if [[ ($case_name == shm_clean || $case_name == supervisor_kill_record) && -z ${ARMLOOP_PRIVATE_SHM:-} && -z ${ARMLOOP_SHM_HOST:-} ]] \
     && unshare -m --propagation private true 2> /dev/null; then
   exec unshare -m --propagation private bash -c \
     'mount -t tmpfs -o size=256m armloop-shm /dev/shm && ARMLOOP_PRIVATE_SHM=1 exec bash "$@"' \
@@ -51,6 +56,16 @@ child_of() {
     sleep 0.05
   done
   return 1
+}
+
+# shm_files: the Fast DDS shared-memory files now, one a line.
+shm_files() { ls -A /dev/shm | grep -E '^(sem\.)?fast(rtps|_datasharing)_' | sort || true; }
+# left BEFORE: the files new since BEFORE that no live process maps or holds open.
+left() {
+  local used
+  used=$( (cat /proc/[0-9]*/maps; ls -l /proc/[0-9]*/fd) 2> /dev/null \
+    | grep -o '/dev/shm/[^ ]*' | sed 's#/dev/shm/##' | sort -u)
+  comm -13 <(echo "$1") <(shm_files) | comm -23 - <(echo "$used") | tr '\n' ' '
 }
 
 # wait_running DOMAIN: until the plant's first window of loop statistics is out (the run steps).
@@ -348,6 +363,95 @@ PY
       log "supervisor killed: all ended in $elapsed s; the next run on domain $domain completed"
     fi
     ;;
+  supervisor_kill_record)
+    domain=$1
+    [[ -n ${ARMLOOP_PRIVATE_SHM:-} ]] && log "in a private /dev/shm" \
+      || log "in the host's /dev/shm: new files no live process uses are counted"
+    # 40 s at 500 Hz: 20000 steps, about 11 s of lockstep here.
+    scenario="$src/tests/supervisor/data/long-40s.textproto"
+    steps=20000
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ip" \
+      --no-figures > "$tmp/ip.out" 2>&1 || fail "the in-process run failed"
+    # plant_step FILE: the step of the newest PlantState `armloop echo` printed (0 if none yet).
+    plant_step() {
+      tail -n 1 "$1" 2> /dev/null | awk '{ for (i = 1; i < NF; i++) if ($i == "step") { print $(i + 1) + 0; exit } }' \
+        | grep -E '^[0-9]+$' || echo 0
+    }
+    for point in 20 50 80; do
+      target=$((steps * point / 100))
+      run="$tmp/kill-$point"
+      before=$(shm_files)
+      "$armloop" run --mode lockstep --profile default --domain "$domain" "$scenario" --out "$run" \
+        --no-figures > "$run.out" 2>&1 &
+      launcher=$!
+      started+=("$launcher")
+      # The plant's step as it goes (line-buffered: the newest line is the newest state seen).
+      stdbuf -oL "$armloop" echo plant_state --domain "$domain" --duration-s 90 \
+        > "$tmp/steps-$point.txt" 2> /dev/null &
+      watcher=$!
+      started+=("$watcher")
+      deadline=$((SECONDS + 60))
+      step=0 first_step=0 first_t=0
+      while [[ $step -lt $target ]]; do
+        [[ $SECONDS -lt $deadline ]] || fail "$point %: the plant did not reach step $target within 60 s (at $step)"
+        kill -0 "$launcher" 2> /dev/null || fail "$point %: the run ended before step $target"
+        sleep 0.02
+        step=$(plant_step "$tmp/steps-$point.txt")
+        if [[ $first_step -eq 0 && $step -gt 0 ]]; then
+          first_step=$step
+          first_t=$(date +%s.%N)
+        fi
+      done
+      pid=$(child_of "$launcher" armloop-supervi) || fail "no supervisor child"  # comm: 15 chars
+      mapfile -t children < <(ps -o pid= --ppid "$launcher" | tr -d ' ')
+      started+=("${children[@]}")
+      kill -KILL "$pid"
+      kill_t=$(date +%s.%N)
+      at_kill=$(plant_step "$tmp/steps-$point.txt")
+      kill "$watcher" 2> /dev/null || true
+      # The plant ends the run itself once the supervisor's lease is out (3 s); bounded.
+      for _ in $(seq 1 300); do
+        kill -0 "$launcher" 2> /dev/null || break
+        sleep 0.1
+      done
+      kill -0 "$launcher" 2> /dev/null && fail "$point %: the launcher still runs 30 s after the kill"
+      wait "$launcher" || true
+      for c in "${children[@]}"; do
+        if kill -0 "$c" 2> /dev/null; then fail "$point %: child $c still running"; fi
+      done
+      [[ -s $run/record.pb && ! -e $run/summary.json ]] || fail "$point %: no streamed record.pb, or a summary"
+      # The plant's pace over the run so far: the steps 1 s of wall time before the kill is worth.
+      per_s=$("$py" -c "import sys; a, b, s0, s1 = map(float, sys.argv[1:]); print(int((s1 - s0) / max(b - a, 1e-3)))" \
+        "$first_t" "$kill_t" "$first_step" "$at_kill")
+      need=$((at_kill - per_s))
+      if [[ $point -eq 20 ]]; then
+        # The next run into it is refused before anything starts, naming recover.
+        rc=0
+        "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$run" --no-figures \
+          > "$tmp/refused.out" 2>&1 || rc=$?
+        [[ $rc -eq 2 ]] || fail "a run into the interrupted directory: exit $rc"
+        grep -q "armloop recover" "$tmp/refused.out" || fail "no recover hint: $(cat "$tmp/refused.out")"
+      fi
+      rc=0
+      "$armloop" recover "$run" > "$run.recover.out" 2>&1 || rc=$?
+      [[ $rc -eq 1 ]] || fail "$point %: recover exit $rc: $(tail -3 "$run.recover.out")"
+      [[ $(summary "$run/summary.json" "d['verdict']['status']") == interrupted ]] \
+        || fail "$point %: verdict $(summary "$run/summary.json" "d['verdict']")"
+      recovered=$(summary "$run/summary.json" "d['steps_recorded']")
+      summary "$run/summary.json" "d['verdict']['problems'][0]" \
+        | grep -q "^the supervisor stopped at step [0-9]*; recovered $recovered steps of $steps$" \
+        || fail "$point %: problems: $(summary "$run/summary.json" "d['verdict']['problems']")"
+      [[ $recovered -ge $need ]] \
+        || fail "$point %: $recovered steps recovered, the plant was at $at_kill at the kill ($per_s steps/s): fewer than $need"
+      # Every recovered step is the in-process run's, bit for bit (lockstep).
+      "$armloop" diff "$run" "$tmp/ip" > "$run.diff.out" 2>&1 || true
+      grep -q "^0 of $recovered common steps differ" "$run.diff.out" \
+        || fail "$point %: the recovered steps differ from in-process: $(head -4 "$run.diff.out")"
+      files=$(left "$before")
+      [[ -z $files ]] || fail "$point %: shared-memory files left: $files"
+      log "killed at $point % (plant at step $at_kill, $per_s steps/s): $recovered steps recovered ($((at_kill - recovered)) short), equal to in-process; no shared-memory file left"
+    done
+    ;;
   plant_restart)
     domain=$1
     "$armloop" run --mode lockstep --domain "$domain" "$src/tests/supervisor/data/long-40s.textproto" \
@@ -373,15 +477,6 @@ PY
     domain=$1
     [[ -n ${ARMLOOP_PRIVATE_SHM:-} ]] && log "in a private /dev/shm" \
       || log "in the host's /dev/shm: new files no live process uses are counted"
-    # shm_files: the Fast DDS shared-memory files now, one a line.
-    shm_files() { ls -A /dev/shm | grep -E '^(sem\.)?fast(rtps|_datasharing)_' | sort || true; }
-    # left BEFORE: the files new since BEFORE that no live process maps or holds open.
-    left() {
-      local used
-      used=$( (cat /proc/[0-9]*/maps; ls -l /proc/[0-9]*/fd) 2> /dev/null \
-        | grep -o '/dev/shm/[^ ]*' | sed 's#/dev/shm/##' | sort -u)
-      comm -13 <(echo "$1") <(shm_files) | comm -23 - <(echo "$used") | tr '\n' ' '
-    }
     # 1. The scripted kill (the README's fault demo, lockstep): controller 1 killed at 1 s and
     # started again 0.3 s later, by the launcher.
     before=$(shm_files)
