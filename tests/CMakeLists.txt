@@ -80,6 +80,8 @@ armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
              DEPS armloop::supervisor_core LABELS unit)
 armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
+armloop_test(record_stream_test SOURCES supervisor/record_stream_test.cc
+             DEPS armloop::supervisor_io LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(shm_cleanup_test SOURCES supervisor/shm_cleanup_test.cc
@@ -226,6 +228,12 @@ set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_l
                      faults_supervisor_kill_record PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
 # record is the in-process one), each counted under its reason.
+# The supervisor's memory does not grow with the run (issue 17, item 3): peak RSS of a 60 s
+# lockstep run within 30 MB and within 2 MB of a 4.8 s run's (scripts/bench-record). Memory, not
+# time: a loaded machine does not change it.
+add_test(NAME record_memory COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/bench-record
+         --build ${PROJECT_BINARY_DIR} --domain 114 --check 30)
+set_tests_properties(record_memory PROPERTIES LABELS "distributed" TIMEOUT 300)
 add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93)
 set_tests_properties(distributed_adversarial PROPERTIES LABELS "distributed;faults" TIMEOUT 240
                      RUN_SERIAL TRUE)
