@@ -451,6 +451,23 @@ PY
       [[ -z $files ]] || fail "$point %: shared-memory files left: $files"
       log "killed at $point % (plant at step $at_kill, $per_s steps/s): $recovered steps recovered ($((at_kill - recovered)) short), equal to in-process; no shared-memory file left"
     done
+    # What recover refuses (exit 2, named): a run with its summary, a directory that is not a
+    # run's, a record whose middle is overwritten (the byte offset named).
+    refuse() {  # refuse DIR WORDS
+      local rc=0
+      "$armloop" recover "$1" > "$tmp/refuse.out" 2>&1 || rc=$?
+      [[ $rc -eq 2 ]] || fail "recover $1: exit $rc"
+      grep -q "$2" "$tmp/refuse.out" || fail "recover $1: $(cat "$tmp/refuse.out")"
+    }
+    refuse "$tmp/kill-20" "has its summary.json"
+    mkdir -p "$tmp/empty"
+    refuse "$tmp/empty" "not a run directory"
+    mkdir -p "$tmp/corrupt"
+    cp "$tmp/kill-50/record.pb" "$tmp/corrupt/"
+    size=$(stat -c %s "$tmp/corrupt/record.pb")
+    printf '\xff%.0s' $(seq 1 64) | dd of="$tmp/corrupt/record.pb" bs=1 seek=$((size / 2)) conv=notrunc status=none
+    refuse "$tmp/corrupt" "record.pb: byte [0-9]*: "
+    log "recover refuses a finished run, a directory without record.pb and a corrupt record (exit 2)"
     ;;
   plant_restart)
     domain=$1
