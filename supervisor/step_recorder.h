@@ -8,8 +8,9 @@
 //     and q_meas, q̇_meas and row k − 1's applied torque u (torque_prev); command k gives row k's
 //     diagnostics (StepDiagnostics). Nothing is kept twice (docs/performance.md: footprint);
 //   - the plant's command gate (plant_service/command_gate.h), replayed so that the record holds
-//     what the plant could apply: the joint owner's commands only, a joint passing to its next
-//     writer once a state reports it lost;
+//     what the plant could apply: the joint owner's commands only (the node hands over only the
+//     owners' commands: the ownership handshake), a joint passing to its next writer once a state
+//     reports it lost;
 //   - which steps are complete (state k and every joint's command k), and which commands are
 //     excused because the plant held the joint (a state within loss_after_steps + 2 after k
 //     reports it in safe hold);
@@ -153,7 +154,8 @@ class StepRecorder {
   std::optional<LostStep> first_lost_;
   std::uint32_t prev_hold_ = 0, prev_lost_ = 0;  // the masks of the newest state handed on
   bool final_state_ = false;
-  bool released_ = false;  // finish ran
+  std::uint32_t reassignable_ = 0;  // bit j: joint j + 1 reported lost since its owner was set
+  bool released_ = false;           // finish ran
 };
 
 }  // namespace armloop::supervisor

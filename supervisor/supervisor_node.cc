@@ -49,7 +49,8 @@ class SupervisorRun {
         status_(p_, "supervisor"),
         run_id_(new_run_id()),
         io_(p_, run_id_, n_),
-        peers_(n_, run_id_) {
+        peers_(n_, run_id_),
+        owners_(n_) {
     RecorderSpec spec;
     spec.steps = cfg_.steps;
     spec.joints = n_;
@@ -104,18 +105,34 @@ class SupervisorRun {
     io_.write_event(kind, step, value);
   }
 
-  // The scenario's events, each with its effective step, then the start (same writer, reliable,
-  // in order: the plant holds every event before it sees the start).
+  // The scenario's events, each with its effective step, each joint's owner (the ownership
+  // handshake: the controller whose READY was accepted), then the start (same writer, reliable,
+  // in order: the plant holds every event and every owner before it sees the start).
   void publish_events() {
     for (const EventSpec& e : cfg_.plant.events) {
       publish_event(msg::EVENT_PAYLOAD_MASS, e.step, e.value);
       events_.push_back({e.step, static_cast<double>(e.step) * cfg_.dt(), "payload", e.value, 0});
     }
+    for (const JointOwners::Assignment& a : owners_.start()) {
+      io_.write_owner(a, 0);
+      spdlog::debug("supervisor: joint {} owned by controller instance {} (pid {}), writer {}",
+                    a.joint + 1, a.claim.instance, a.claim.pid, guid_text(a.claim.writer));
+    }
     // The plant it starts with: a plant process started again later refuses to join.
     publish_event(msg::EVENT_RUN_START, 0, static_cast<double>(peers_.start_run()));
   }
 
-  void poll_status() { io_.poll_status(peers_); }
+  void poll_status() { io_.poll_status(peers_, owners_); }
+
+  // A restarted controller's claim, accepted once its joint's owner is gone or the joint lost:
+  // the joint is handed to it (the plant and the recorder follow the event).
+  void hand_over(std::uint64_t step) {
+    for (const JointOwners::Assignment& a : owners_.accept_pending()) {
+      io_.write_owner(a, step);
+      spdlog::info("supervisor: step {}: joint {} handed to controller instance {} (pid {} on {})",
+                   step, a.joint + 1, a.claim.instance, a.claim.pid, a.claim.host);
+    }
+  }
 
   std::string peer_problem() const { return peers_.problem(cfg_.plant.tolerates_loss()); }
 
@@ -123,7 +140,7 @@ class SupervisorRun {
     const bool ok = dds::wait_until(
         [&] {
           poll_status();
-          return !peer_problem().empty() || peers_.all_ready();
+          return !peer_problem().empty() || (peers_.all_ready() && owners_.all_claimed());
         },
         [] { return stop_requested(); }, o_.ready_timeout);
     why = peer_problem();
@@ -138,7 +155,7 @@ class SupervisorRun {
     return false;
   }
 
-  bool drain() { return io_.drain(*recorder_); }
+  bool drain() { return io_.drain(*recorder_, owners_); }
 
   std::string run_dir() const { return o_.out_dir.empty() ? "runs/" + cfg_.name : o_.out_dir; }
 
@@ -186,6 +203,7 @@ class SupervisorRun {
       if (drain()) last_sample = Clock::now();
       poll_status();
       const std::uint64_t recorded = recorder_->advance();
+      hand_over(recorded);
       try {
         stream_->flush();  // what was handed on reaches the kernel: a kill keeps it
       } catch (const InputError& e) {
@@ -261,6 +279,7 @@ class SupervisorRun {
         const RunRecord& r = file.record;
         recorded = static_cast<std::uint32_t>(r.steps_recorded());
         end.failure = failure;
+        end.ownership = owners_.problems();
         end.interrupted = stop_requested();
         if (end.failure.empty() && !r.divergence && r.steps_recorded() < cfg_.steps) {
           end.failure = "the record ends at step " + std::to_string(r.steps_recorded()) + " of " +
@@ -324,7 +343,8 @@ class SupervisorRun {
   dds::StatusPublisher status_;
   std::uint64_t run_id_ = 0;
   SupervisorEndpoints io_;
-  PeerTable peers_;  // the plant's and the controllers' status
+  PeerTable peers_;     // the plant's and the controllers' status
+  JointOwners owners_;  // who owns each joint (the ownership handshake)
   RecorderSpec spec_;
   std::unique_ptr<RecordStreamWriter> stream_;  // record.pb
   std::unique_ptr<StepRecorder> recorder_;      // samples -> the record's rows -> stream_

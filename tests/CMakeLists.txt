@@ -84,6 +84,8 @@ armloop_test(record_stream_test SOURCES supervisor/record_stream_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
+armloop_test(joint_owners_test SOURCES supervisor/joint_owners_test.cc
+             DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(shm_cleanup_test SOURCES supervisor/shm_cleanup_test.cc
              DEPS armloop::supervisor_shm LABELS unit)
 armloop_test(shipped_scenarios_test SOURCES supervisor/shipped_scenarios_test.cc
@@ -235,6 +237,15 @@ add_test(NAME record_memory COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/bench-rec
          --build ${PROJECT_BINARY_DIR} --domain 114 --check 30)
 set_tests_properties(record_memory PROPERTIES LABELS "distributed" TIMEOUT 300)
 add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93)
+# An outside participant of the test's own (Fast DDS's API and defaults, the wire types only:
+# tests/outside) present before a lockstep run answers joint 1's states first: it never owns the
+# joint (the record is the in-process one) and the verdict names its writer's GUID.
+add_executable(outside_participant outside/outside_participant.cc)
+target_link_libraries(outside_participant PRIVATE armloop::dds_types)
+armloop_warnings(outside_participant)
+add_test(NAME distributed_outside_first COMMAND ${distributed_test} outside_first 79)
+set_tests_properties(distributed_outside_first PROPERTIES LABELS "distributed;faults" TIMEOUT 180
+                     RUN_SERIAL TRUE)
 set_tests_properties(distributed_adversarial PROPERTIES LABELS "distributed;faults" TIMEOUT 240
                      RUN_SERIAL TRUE)
 set_tests_properties(distributed_monitor PROPERTIES LABELS "distributed" TIMEOUT 120 RUN_SERIAL TRUE)
