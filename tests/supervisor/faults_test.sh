@@ -60,11 +60,16 @@ child_of() {
 
 # shm_files: the Fast DDS shared-memory files now, one a line.
 shm_files() { ls -A /dev/shm | grep -E '^(sem\.)?fast(rtps|_datasharing)_' | sort || true; }
-# left BEFORE: the files new since BEFORE that no live process maps or holds open.
+# left BEFORE: the files new since BEFORE that no live process maps or holds open. In a private
+# /dev/shm only this test's processes see the files, and it asks once they have all exited: no
+# look into other processes' maps then (reading them holds their memory-map lock: another
+# bench's loop would stall).
 left() {
-  local used
-  used=$( (cat /proc/[0-9]*/maps; ls -l /proc/[0-9]*/fd) 2> /dev/null \
-    | grep -o '/dev/shm/[^ ]*' | sed 's#/dev/shm/##' | sort -u)
+  local used=""
+  if [[ -z ${ARMLOOP_PRIVATE_SHM:-} ]]; then
+    used=$( (cat /proc/[0-9]*/maps; ls -l /proc/[0-9]*/fd) 2> /dev/null \
+      | grep -o '/dev/shm/[^ ]*' | sed 's#/dev/shm/##' | sort -u)
+  fi
   comm -13 <(echo "$1") <(shm_files) | comm -23 - <(echo "$used") | tr '\n' ' '
 }
 
@@ -390,10 +395,10 @@ PY
         > "$tmp/steps-$point.txt" 2> /dev/null &
       watcher=$!
       started+=("$watcher")
-      deadline=$((SECONDS + 60))
+      deadline=$((SECONDS + 120))  # about 2-8 s here; sanitizer builds step slower
       step=0 first_step=0 first_t=0
       while [[ $step -lt $target ]]; do
-        [[ $SECONDS -lt $deadline ]] || fail "$point %: the plant did not reach step $target within 60 s (at $step)"
+        [[ $SECONDS -lt $deadline ]] || fail "$point %: the plant did not reach step $target within 120 s (at $step)"
         kill -0 "$launcher" 2> /dev/null || fail "$point %: the run ended before step $target"
         sleep 0.02
         step=$(plant_step "$tmp/steps-$point.txt")
@@ -409,6 +414,7 @@ PY
       kill_t=$(date +%s.%N)
       at_kill=$(plant_step "$tmp/steps-$point.txt")
       kill "$watcher" 2> /dev/null || true
+      wait "$watcher" 2> /dev/null || true
       # The plant ends the run itself once the supervisor's lease is out (3 s); bounded.
       for _ in $(seq 1 300); do
         kill -0 "$launcher" 2> /dev/null || break
