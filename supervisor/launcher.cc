@@ -20,6 +20,7 @@
 #include "common/stop_signal.h"
 #include "controller_service/controller_setup.h"
 #include "supervisor/run_config.h"
+#include "supervisor/run_writer.h"
 #include "supervisor/shm_cleanup.h"
 
 extern char** environ;
@@ -259,6 +260,9 @@ int launch_distributed(const LaunchOptions& o) {
     // 'armloop' participant profile): one message, nothing started.
     dds::load_profile(o.profile);
     joints = cfg.joint_count();
+    // The default run directory too (armloop run checked --out): one holding an interrupted run
+    // is refused before anything starts.
+    if (o.out_dir.empty()) check_run_dir("runs/" + cfg.name);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armloop run: %s\n", e.what());
     return 2;
