@@ -95,7 +95,13 @@ RecordStreamWriter::RecordStreamWriter(const std::string& path, const RecordInfo
     header.SerializeWithCachedSizes(&c);
   }
   failed_ = std::fwrite(buf_.data(), 1, buf_.size(), out_) != buf_.size();
-  flush();
+  try {
+    flush();
+  } catch (const InputError&) {
+    std::fclose(out_);  // no destructor runs for a constructor that throws
+    out_ = nullptr;
+    throw;
+  }
   // One step's joints, made once and reused.
   for (int i = 0; i < joints_; ++i) entry_.mutable_step()->add_joint();
 }
