@@ -81,7 +81,7 @@ armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
 armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
 armloop_test(record_stream_test SOURCES supervisor/record_stream_test.cc
-             DEPS armloop::supervisor_io LABELS unit)
+             common/allocation_counter.cc DEPS armloop::supervisor_io LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(joint_owners_test SOURCES supervisor/joint_owners_test.cc

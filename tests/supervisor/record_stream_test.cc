@@ -12,6 +12,7 @@
 #include <iterator>
 
 #include "common/errors.h"
+#include "tests/common/allocation_counter.h"
 
 namespace armloop::supervisor {
 namespace {
@@ -158,6 +159,22 @@ TEST_F(RecordStream, ACorruptFileIsRefusedAtItsOffset) {
     EXPECT_NE(std::string(e.what()).find("record.pb: byte "), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_record_file((dir_ / "none.pb").string()), InputError);
+}
+
+// The supervisor's per-sample path: after the first step, streaming a step allocates nothing
+// (the entry's joints are made once, the buffer keeps its capacity, the FILE buffers).
+TEST_F(RecordStream, StreamingAStepDoesNotAllocate) {
+  RecordStreamWriter w(path_, info());
+  JointRow j[2];
+  w.on_step({0, 0.0, 0.0}, j, true);
+  const std::uint64_t before = armloop::testing::allocations();
+  for (std::uint64_t k = 1; k < 200; ++k) {
+    j[0].q = static_cast<double>(k);
+    w.on_step({k, 0.002 * static_cast<double>(k), 0.0}, j, k % 7 != 0);
+  }
+  w.flush();
+  EXPECT_EQ(armloop::testing::allocations() - before, 0u);
+  EXPECT_EQ(w.steps_written(), 200u);
 }
 
 }  // namespace
