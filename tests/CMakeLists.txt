@@ -80,6 +80,8 @@ armloop_test(fault_report_test SOURCES supervisor/fault_report_test.cc
              DEPS armloop::supervisor_core LABELS unit)
 armloop_test(step_recorder_test SOURCES supervisor/step_recorder_test.cc
              common/allocation_counter.cc DEPS armloop::supervisor_core LABELS unit)
+armloop_test(record_stream_test SOURCES supervisor/record_stream_test.cc
+             common/allocation_counter.cc DEPS armloop::supervisor_io LABELS unit)
 armloop_test(peer_table_test SOURCES supervisor/peer_table_test.cc
              DEPS armloop::supervisor_dds LABELS unit)
 armloop_test(joint_owners_test SOURCES supervisor/joint_owners_test.cc
@@ -219,12 +221,21 @@ add_test(NAME faults_plant_restart COMMAND ${faults_test} plant_restart 92)
 # Over shared memory, processes killed by SIGKILL: the launcher leaves no Fast DDS file in
 # /dev/shm (a private one where a mount namespace may be made).
 add_test(NAME faults_shm_clean COMMAND ${faults_test} shm_clean 97)
+# kill -9 of the supervisor at 20, 50 and 80 % of a lockstep run: the streamed record.pb,
+# recovered (`armloop recover`), holds every step up to 1 s before the kill, as in-process.
+add_test(NAME faults_supervisor_kill_record COMMAND ${faults_test} supervisor_kill_record 113)
 set_tests_properties(faults_kill_freerun faults_kill_freerun_100hz faults_kill_lockstep faults_drop_window
                      faults_restart_delays faults_restart_delays_loaded faults_plant_kill
                      faults_supervisor_kill faults_plant_restart faults_shm_clean
-                     PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
+                     faults_supervisor_kill_record PROPERTIES LABELS "distributed;faults" TIMEOUT 240 RUN_SERIAL TRUE)
 # 10^4 bad commands from a separate participant during a 40 s lockstep run: none applied (the
 # record is the in-process one), each counted under its reason.
+# The supervisor's memory does not grow with the run (issue 17, item 3): peak RSS of a 60 s
+# lockstep run within 30 MB and within 2 MB of a 4.8 s run's (scripts/bench-record). Memory, not
+# time: a loaded machine does not change it.
+add_test(NAME record_memory COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/bench-record
+         --build ${PROJECT_BINARY_DIR} --domain 114 --check 30)
+set_tests_properties(record_memory PROPERTIES LABELS "distributed" TIMEOUT 300)
 add_test(NAME distributed_adversarial COMMAND ${distributed_test} adversarial 93)
 # An outside participant of the test's own (Fast DDS's API and defaults, the wire types only:
 # tests/outside) present before a lockstep run answers joint 1's states first: it never owns the
