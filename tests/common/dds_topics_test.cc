@@ -40,7 +40,7 @@ TEST(DdsTopicsTest, LoopWritersKeepTheLastSamplesAndNeverWaitForAReader) {
     EXPECT_LE(q.history().depth, q.resource_limits().max_samples_per_instance);
   }
   EXPECT_EQ(loop_writer_qos().history().depth, kLoopHistoryDepth);
-  EXPECT_EQ(loop_writer_qos().resource_limits().max_samples_per_instance, 2000);
+  EXPECT_EQ(loop_writer_qos().resource_limits().max_samples_per_instance, kLoopHistoryDepth);
   // The recorder's window is within what the writers keep, with room for a batch's lag.
   EXPECT_LE(2 * kRecorderWindowSteps, static_cast<std::uint32_t>(kLoopHistoryDepth));
   EXPECT_EQ(loop_writer_qos().data_sharing().kind(), fdds::OFF);

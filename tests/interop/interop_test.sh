@@ -54,8 +54,7 @@ case $case_name in
     [[ $rc -eq 1 ]] || fail "the run beside a Cyclone command writer: exit $rc, expected 1 (degraded)"
     same_record "$tmp/ref" "$tmp/run"
     # ... its commands were refused and counted, and the verdict names it.
-    n=$(summary "$tmp/run/summary.json" \
-      "sum(int(p.split(' ')[2]) for p in d['verdict']['problems'] if p.startswith('joint 2: ') and ' from writer $guid,' in p)")
+    n=$(writer_commands "$tmp/run/summary.json" 2 "$guid")
     [[ $n -gt 0 ]] || fail "the verdict does not name the Cyclone writer $guid: $(summary "$tmp/run/summary.json" "d['verdict']['problems']")"
     refused=$(summary "$tmp/run/summary.json" "d['rejected']['foreign_writer'] + d['rejected']['stale']")
     [[ $refused -ge $n ]] || fail "the plant refused $refused commands; the supervisor saw $n from Cyclone"

@@ -287,11 +287,8 @@ PY
     # ... never owned joint 1: the record is the in-process one, byte for byte ...
     same_record "$tmp/ref" "$tmp/run"
     # ... and the verdict names it by the GUID Fast DDS gives its writer, with a count.
-    named=$(summary "$tmp/run/summary.json" \
-      "[p for p in d['verdict']['problems'] if p.startswith('joint 1: ') and ' commands from writer $guid, which does not own it' in p]")
-    [[ $named != "[]" ]] || fail "the verdict does not name writer $guid: $(summary "$tmp/run/summary.json" "d['verdict']['problems']")"
-    n=$(summary "$tmp/run/summary.json" \
-      "int([p for p in d['verdict']['problems'] if '$guid' in p][0].split(' ')[2])")
+    n=$(writer_commands "$tmp/run/summary.json" 1 "$guid")
+    [[ $n -gt 0 ]] || fail "the verdict does not name writer $guid: $(summary "$tmp/run/summary.json" "d['verdict']['problems']")"
     [[ $n -gt 1000 ]] || fail "the verdict counts only $n of its commands"
     refused=$(summary "$tmp/run/summary.json" "d['rejected']['foreign_writer'] + d['rejected']['stale']")
     [[ $refused -ge $n ]] || fail "the plant refused $refused commands, the supervisor saw $n from the outsider"

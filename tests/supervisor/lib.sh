@@ -58,6 +58,18 @@ brief_losses_only() {
   fi
 }
 
+# writer_commands SUMMARY_JSON JOINT GUID: how many commands for JOINT the verdict says the writer
+# GUID sent (JointOwners' "joint J: N commands from writer GUID, ..."), 0 if it does not name it.
+writer_commands() {
+  "$py" - "$1" "$2" "$3" << 'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+joint, guid = sys.argv[2], sys.argv[3]
+print(sum(int(p.split(" ")[2]) for p in d["verdict"]["problems"]
+          if p.startswith("joint %s: " % joint) and (" from writer %s," % guid) in p))
+PY
+}
+
 # summary FILE EXPR: a value of summary.json (d is the parsed file); fails, naming the file, if
 # it is missing.
 summary() {
