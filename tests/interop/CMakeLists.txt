@@ -13,3 +13,6 @@ set(interop_test bash ${CMAKE_CURRENT_SOURCE_DIR}/interop_test.sh ${PROJECT_BINA
 add_test(NAME interop_cyclone COMMAND ${interop_test} cyclone 78)
 set_tests_properties(interop_cyclone PROPERTIES LABELS "distributed;interop" TIMEOUT 240
                      RUN_SERIAL TRUE)
+add_test(NAME interop_stall COMMAND ${interop_test} stall 98)
+set_tests_properties(interop_stall PROPERTIES LABELS "distributed;interop" TIMEOUT 240
+                     RUN_SERIAL TRUE)

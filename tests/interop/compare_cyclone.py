@@ -152,6 +152,14 @@ elif int(run_stats[-1][2]) != summary["rejected"]["foreign_writer"]:
     bad.append("rejected_foreign_writer %s, summary %d" % (run_stats[-1][2], summary["rejected"]["foreign_writer"]))
 check("armloop/loop_statistics", ls, "participant, steps, rejected_foreign_writer", 1, bad)
 
+# RecorderProgress: the recorder's newest state, never ahead of the run, never going back.
+bad = []
+rp = read("recorder_progress")
+steps = [int(s[1]) for s in rp]
+if steps != sorted(steps) or (steps and steps[-1] > N):
+    bad.append("steps %s" % steps[:10])
+check("armloop/recorder_progress", rp, "step (monotone, <= N)", 1, bad)
+
 print("| topic | samples | fields compared | at least |")
 print("| --- | --- | --- | --- |")
 for t in table:

@@ -27,11 +27,11 @@
 #include "armloop.h"
 #include "dds/dds.h"
 
-#define N_TOPICS 9
+#define N_TOPICS 10
 
 typedef struct {
-  const char *name;
-  const dds_topic_descriptor_t *desc;
+  const char* name;
+  const dds_topic_descriptor_t* desc;
   int partitioned; /* in the joint-<i> partitions */
   int durable;     /* TRANSIENT_LOCAL writers */
 } topic_spec;
@@ -46,6 +46,7 @@ static const topic_spec topics[N_TOPICS] = {
     {"armloop/checkpoint", &armloop_msg_JointCheckpoint_desc, 0, 1},
     {"armloop/checkpoint_store", &armloop_msg_JointCheckpoint_desc, 0, 1},
     {"armloop/loop_statistics", &armloop_msg_LoopStatistics_desc, 0, 0},
+    {"armloop/recorder_progress", &armloop_msg_RecorderProgress_desc, 0, 0},
 };
 
 static double now_s(void) {
@@ -54,29 +55,29 @@ static double now_s(void) {
   return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-static void die(const char *what, dds_return_t rc) {
+static void die(const char* what, dds_return_t rc) {
   fprintf(stderr, "cyclone_peer: %s: %s\n", what, dds_strretcode(rc));
   exit(1);
 }
 
-static dds_entity_t check(dds_entity_t e, const char *what) {
+static dds_entity_t check(dds_entity_t e, const char* what) {
   if (e < 0) die(what, e);
   return e;
 }
 
 /* A subscriber (or publisher) in the joint partitions, or in the default one. */
-static dds_qos_t *partition_qos(int partitioned, const char *partition) {
-  dds_qos_t *q = dds_create_qos();
+static dds_qos_t* partition_qos(int partitioned, const char* partition) {
+  dds_qos_t* q = dds_create_qos();
   if (partitioned) dds_qset_partition1(q, partition);
   return q;
 }
 
-static dds_entity_t make_reader(dds_entity_t pp, const topic_spec *t, int stall_history) {
+static dds_entity_t make_reader(dds_entity_t pp, const topic_spec* t, int stall_history) {
   dds_entity_t topic = check(dds_create_topic(pp, t->desc, t->name, NULL, NULL), t->name);
-  dds_qos_t *sq = partition_qos(t->partitioned, "joint-*");
+  dds_qos_t* sq = partition_qos(t->partitioned, "joint-*");
   dds_entity_t sub = check(dds_create_subscriber(pp, sq, NULL), "subscriber");
   dds_delete_qos(sq);
-  dds_qos_t *rq = dds_create_qos();
+  dds_qos_t* rq = dds_create_qos();
   dds_qset_reliability(rq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(rq, t->durable ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(rq, DDS_HISTORY_KEEP_ALL, 0);
@@ -92,7 +93,7 @@ static int matched_writers(dds_entity_t rd) {
   return (int)st.current_count;
 }
 
-static void guid_text(const dds_guid_t *g, char *out, size_t n) {
+static void guid_text(const dds_guid_t* g, char* out, size_t n) {
   size_t used = 0;
   for (int i = 0; i < 12; ++i) {
     used += (size_t)snprintf(out + used, n - used, i < 11 ? "%02x." : "%02x", g->v[i]);
@@ -101,10 +102,10 @@ static void guid_text(const dds_guid_t *g, char *out, size_t n) {
 }
 
 /* One sample's compared fields, as a CSV line. */
-static void write_sample(FILE *f, int topic, const void *s) {
+static void write_sample(FILE* f, int topic, const void* s) {
   switch (topic) {
     case 0: {
-      const armloop_msg_PlantState *p = s;
+      const armloop_msg_PlantState* p = s;
       fprintf(f, "%" PRIu32 ",%u", p->step, (unsigned)p->joint_count);
       for (int j = 0; j < p->joint_count && j < 16; ++j) {
         fprintf(f, ",%.17g,%.17g,%.17g", p->q_true[j], p->q[j], p->torque_prev[j]);
@@ -113,61 +114,67 @@ static void write_sample(FILE *f, int topic, const void *s) {
       break;
     }
     case 1: {
-      const armloop_msg_JointState *p = s;
+      const armloop_msg_JointState* p = s;
       fprintf(f, "%u,%" PRIu32 ",%.17g,%.17g,%.17g\n", (unsigned)p->joint, p->step, p->q, p->qdot,
               p->torque_applied);
       break;
     }
     case 2: {
-      const armloop_msg_JointCommand *p = s;
-      fprintf(f, "%u,%" PRIu32 ",%.17g,%.17g,%.17g,%.17g\n", (unsigned)p->joint, p->step,
-              p->torque, p->diagnostics.q_hat_next, p->diagnostics.k1, p->diagnostics.command_error);
+      const armloop_msg_JointCommand* p = s;
+      fprintf(f, "%u,%" PRIu32 ",%.17g,%.17g,%.17g,%.17g\n", (unsigned)p->joint, p->step, p->torque,
+              p->diagnostics.q_hat_next, p->diagnostics.k1, p->diagnostics.command_error);
       break;
     }
     case 3: {
-      const armloop_msg_RunScenario *p = s;
+      const armloop_msg_RunScenario* p = s;
       /* The scenario's text, once, in a file of its own (it has newlines). */
       fprintf(f, "%" PRIx64 ",%s,%zu\n", p->run_id, p->mode, strlen(p->scenario_text));
       break;
     }
     case 4: {
-      const armloop_msg_ParticipantStatus *p = s;
+      const armloop_msg_ParticipantStatus* p = s;
       fprintf(f, "%s,%d,%" PRIu32 "\n", p->participant, (int)p->state, p->step);
       break;
     }
     case 5: {
-      const armloop_msg_ScenarioEvent *p = s;
+      const armloop_msg_ScenarioEvent* p = s;
       fprintf(f, "%d,%" PRIu32 ",%.17g,%u\n", (int)p->kind, p->effective_step, p->value,
               (unsigned)p->joint);
       break;
     }
     case 6:
     case 7: {
-      const armloop_msg_JointCheckpoint *p = s;
+      const armloop_msg_JointCheckpoint* p = s;
       fprintf(f, "%u,%" PRIu32 ",%s,%" PRIu32 "\n", (unsigned)p->joint, p->step, p->controller,
               p->state._length);
       break;
     }
     case 8: {
-      const armloop_msg_LoopStatistics *p = s;
-      fprintf(f, "%s,%" PRIu32 ",%" PRIu32 "\n", p->participant, p->steps, p->rejected_foreign_writer);
+      const armloop_msg_LoopStatistics* p = s;
+      fprintf(f, "%s,%" PRIu32 ",%" PRIu32 "\n", p->participant, p->steps,
+              p->rejected_foreign_writer);
+      break;
+    }
+    case 9: {
+      const armloop_msg_RecorderProgress* p = s;
+      fprintf(f, "%" PRIx64 ",%" PRIu32 "\n", p->run_id, p->step);
       break;
     }
   }
 }
 
-static int supervisor_finished(const armloop_msg_ParticipantStatus *p) {
+static int supervisor_finished(const armloop_msg_ParticipantStatus* p) {
   return strcmp(p->participant, "supervisor") == 0 &&
          (p->state == armloop_msg_PARTICIPANT_DONE || p->state == armloop_msg_PARTICIPANT_FAILED);
 }
 
-static int run_read(const char *dir, double duration, dds_domainid_t domain) {
+static int run_read(const char* dir, double duration, dds_domainid_t domain) {
   dds_entity_t pp = check(dds_create_participant(domain, NULL, NULL), "participant");
   dds_entity_t rd[N_TOPICS];
-  FILE *out[N_TOPICS];
+  FILE* out[N_TOPICS];
   long count[N_TOPICS] = {0};
   int max_matched[N_TOPICS] = {0};
-  FILE *scenario_text = NULL;
+  FILE* scenario_text = NULL;
   for (int i = 0; i < N_TOPICS; ++i) {
     rd[i] = make_reader(pp, &topics[i], 0);
     char path[4096];
@@ -178,7 +185,7 @@ static int run_read(const char *dir, double duration, dds_domainid_t domain) {
       return 1;
     }
   }
-  void *samples[64];
+  void* samples[64];
   dds_sample_info_t infos[64];
   const double end = now_s() + duration;
   double finish_at = 0;
@@ -200,7 +207,7 @@ static int run_read(const char *dir, double duration, dds_domainid_t domain) {
           snprintf(path, sizeof path, "%s/scenario_text.textproto", dir);
           scenario_text = fopen(path, "w");
           if (scenario_text != NULL) {
-            fputs(((const armloop_msg_RunScenario *)samples[k])->scenario_text, scenario_text);
+            fputs(((const armloop_msg_RunScenario*)samples[k])->scenario_text, scenario_text);
             fclose(scenario_text);
           }
         }
@@ -227,10 +234,10 @@ static int run_write(int joint, long count, double duration, dds_domainid_t doma
       "topic");
   char partition[32];
   snprintf(partition, sizeof partition, "joint-%d", joint);
-  dds_qos_t *pq = partition_qos(1, partition);
+  dds_qos_t* pq = partition_qos(1, partition);
   dds_entity_t pub = check(dds_create_publisher(pp, pq, NULL), "publisher");
   dds_delete_qos(pq);
-  dds_qos_t *wq = dds_create_qos();
+  dds_qos_t* wq = dds_create_qos();
   dds_qset_reliability(wq, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
   dds_qset_history(wq, DDS_HISTORY_KEEP_LAST, 100);
   dds_entity_t wr = check(dds_create_writer(pub, topic, wq, NULL), "writer");
@@ -241,7 +248,7 @@ static int run_write(int joint, long count, double duration, dds_domainid_t doma
   guid_text(&guid, text, sizeof text);
   printf("guid %s\n", text);
   fflush(stdout);
-  void *samples[64];
+  void* samples[64];
   dds_sample_info_t infos[64];
   uint64_t run_id = 0;
   uint32_t step = 0;
@@ -253,7 +260,7 @@ static int run_write(int joint, long count, double duration, dds_domainid_t doma
     if (n < 0) die("take", n);
     for (int k = 0; k < n; ++k) {
       if (!infos[k].valid_data) continue;
-      const armloop_msg_PlantState *s = samples[k];
+      const armloop_msg_PlantState* s = samples[k];
       run_id = s->run_id;
       step = s->step;
     }
@@ -277,7 +284,7 @@ static int run_write(int joint, long count, double duration, dds_domainid_t doma
   return 0;
 }
 
-static int run_stall(const char *mode, double duration, dds_domainid_t domain) {
+static int run_stall(const char* mode, double duration, dds_domainid_t domain) {
   dds_entity_t pp = check(dds_create_participant(domain, NULL, NULL), "participant");
   dds_entity_t rd[N_TOPICS];
   const int never_take = strcmp(mode, "never_take") == 0;
@@ -300,7 +307,7 @@ static int run_stall(const char *mode, double duration, dds_domainid_t domain) {
   return 0;
 }
 
-int main(int argc, char **argv) {
+int main(int argc, char** argv) {
   if (argc >= 5 && strcmp(argv[1], "read") == 0) {
     return run_read(argv[2], atof(argv[3]), (dds_domainid_t)atoi(argv[4]));
   }

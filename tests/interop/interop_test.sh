@@ -9,6 +9,9 @@
 #             scenario's text, statuses, checkpoints, statistics); a Cyclone command writer for
 #             joint 2 meanwhile: its commands are refused and counted, the record is the
 #             in-process one, and the verdict (degraded) names its writer's GUID
+#   stall     a Cyclone peer whose readers never take (room for 1 sample each) and one stopped with
+#             SIGSTOP, on every topic of a lockstep run: the record is the in-process one, nothing
+#             lost, verdict ok (no reader can stall the loop)
 set -euo pipefail
 build=$1
 src=$2
@@ -59,6 +62,42 @@ case $case_name in
     refused=$(summary "$tmp/run/summary.json" "d['rejected']['foreign_writer'] + d['rejected']['stale']")
     [[ $refused -ge $n ]] || fail "the plant refused $refused commands; the supervisor saw $n from Cyclone"
     log "Cyclone writer $guid: $written written, $n seen by the supervisor, $refused refused by the plant, none applied"
+    ;;
+  stall)
+    # issue 18: one Cyclone reader that matched and never acknowledged (joint_command, keep all
+    # with room for 1 sample) stalled controller 1 at step 3 527, joint 1 was lost and the record
+    # differed from in-process. Two misbehaving peers on every topic: one whose readers never take
+    # and have room for 1 sample each, one stopped with SIGSTOP once matched (it neither takes nor
+    # acknowledges, and its participant stays alive to Fast DDS for its lease, 10 s). The loop
+    # must not care: the record is the in-process one, nothing lost, no joint lost (verdict ok).
+    # (How much the extra readers cost in steps/s is a measurement: scripts/bench-interop.)
+    domain=$1
+    scenario="$src/tests/supervisor/data/long-40s.textproto"
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$peer" stall never_take 120 "$domain" > "$tmp/never_take.out" 2>&1 &
+    started+=("$!")
+    "$peer" stall plain 120 "$domain" > "$tmp/stopped.out" 2>&1 &
+    stopped=$!
+    started+=("$stopped")
+    rc=0
+    "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$tmp/run" --no-figures \
+      > "$tmp/run.out" 2>&1 &
+    run=$!
+    started+=("$run")
+    for _ in $(seq 300); do
+      grep -q "^matched" "$tmp/stopped.out" && break
+      sleep 0.05
+    done
+    grep -q "^matched" "$tmp/stopped.out" || fail "the peer to stop never matched every topic"
+    kill -STOP "$stopped"
+    wait "$run" || rc=$?
+    kill -CONT "$stopped" 2> /dev/null || true
+    [[ $rc -eq 0 ]] || fail "the run beside misbehaving readers: exit $rc (verdict $(summary "$tmp/run/summary.json" "d['verdict']['status']"))"
+    same_record "$tmp/ref" "$tmp/run"
+    lost=$(summary "$tmp/run/summary.json" "d['samples_lost']")
+    [[ $lost -eq 0 ]] || fail "$lost samples lost"
+    grep -q "^matched" "$tmp/never_take.out" || fail "the never-taking peer did not match every topic"
+    log "beside a never-taking and a stopped reader on every topic: record identical, verdict ok, $(summary "$tmp/run/summary.json" "round(d['timing']['steps_per_second'])") steps/s"
     ;;
   *)
     fail "unknown case $case_name"
