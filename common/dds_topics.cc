@@ -29,6 +29,17 @@ Qos durable(Qos qos) {
   return qos;
 }
 
+// Reliable, volatile, the newest sample only: a value that only its latest state matters for
+// (the recorder's progress). The writer's and the reader's the same.
+template <class Qos>
+Qos newest_only(Qos qos) {
+  reliable(qos);
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
 // Every event kept (keep all): the plant must hold each before it sees the run start.
 template <class Qos>
 Qos keep_all(Qos qos) {
@@ -123,23 +134,8 @@ fdds::DataReaderQos loop_reader_qos(bool keep_all) {
   return qos;
 }
 
-fdds::DataWriterQos progress_writer_qos() {
-  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
-  reliable(qos);
-  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  return qos;
-}
-
-fdds::DataReaderQos progress_reader_qos() {
-  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
-  reliable(qos);
-  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  return qos;
-}
+fdds::DataWriterQos progress_writer_qos() { return newest_only(fdds::DATAWRITER_QOS_DEFAULT); }
+fdds::DataReaderQos progress_reader_qos() { return newest_only(fdds::DATAREADER_QOS_DEFAULT); }
 
 fdds::DataWriterQos status_writer_qos() {
   fdds::DataWriterQos qos = durable_writer_qos();

@@ -253,9 +253,13 @@ PY
       done
     fi
     for delay in 0.1 0.3 0.5 1.0 2.0; do  # 0.3: the shipped demo itself
-      sed -e "s/restart_after_s: 0.3/restart_after_s: $delay/" \
+      # 8 s instead of the demo's 4.8: the hand-over must leave at least 1 s of record to judge
+      # (ci-like, loaded: a restart of 0.1 s took 3.5 s to hand over, at step 2262 of 2400: the
+      # controller's discovery under load, not its recovery).
+      sed -e "s/restart_after_s: 0.3/restart_after_s: $delay/" -e "s/^duration_s: 4.8$/duration_s: 8/" \
         "$scen/fault-kill-restart.textproto" > "$tmp/delay-$delay.textproto"
       grep -q "restart_after_s: $delay" "$tmp/delay-$delay.textproto" || fail "no restart delay"
+      grep -q "^duration_s: 8$" "$tmp/delay-$delay.textproto" || fail "no 8 s duration"
       rc=0
       "$armloop" run --mode freerun --profile udp --domain "$domain" "$tmp/delay-$delay.textproto" \
         --out "$tmp/run-$delay" --no-figures > "$tmp/run-$delay.out" 2>&1 || rc=$?
@@ -284,6 +288,9 @@ at, worst = abs(e[h]), max(abs(x) for x in e[h:])
 # most after the shortest outages); never more than 50 % + 20 mrad.
 if worst > 1.5 * at + 0.02:
     sys.exit("max error after the hand-over %.4f rad, %.4f at it" % (worst, at))
+if (len(e) - h) * 0.002 < 1.0:
+    sys.exit("the hand-over came %.2f s after the loss, %.2f s before the end: no second left to "
+             "judge the recovery" % (0.002 * (h - kill[0]["lost_step"]), 0.002 * (len(e) - h)))
 back = next((k for k in range(h, len(e)) if all(abs(x) <= 0.01 for x in e[k:k + 250])), None)
 if back is None or (back - h) * 0.002 > 1.0:
     sys.exit("not back in the 0.01 rad band within 1 s of the hand-over (step %d): %s" % (h, back))
