@@ -149,6 +149,7 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
         // that reader's lock held, and the listener then waits for this one.
         if (!listening) take_states();
         if (stop_requested()) return fail("stopped at step " + std::to_string(steps()));
+        claim_again(std::chrono::steady_clock::now());
         // Quiet for a while (every state answered): the plant may be done, or gone.
         const auto now = std::chrono::steady_clock::now();
         if (now - last_state_ < std::chrono::milliseconds(50)) continue;
@@ -191,13 +192,25 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
         continue;
       }
       last_state_ = std::chrono::steady_clock::now();
+      waiting_for_owner_ = false;
       if (steps() == 0) status_.publish(msg::PARTICIPANT_RUNNING, run_id_);  // once
       answer(state_);
     }
   }
 
+  // While the states name another writer (a restarted controller before its hand-over), READY is
+  // said again every 0.5 s: the claim must reach the supervisor even if the first READY did not
+  // (once in 8 lockstep restarts it never arrived, and the joint was never handed back). The
+  // supervisor takes the same instance's claim once. Main thread, under the listener's lock.
+  void claim_again(std::chrono::steady_clock::time_point now) {
+    if (!waiting_for_owner_ || now - last_claim_ < std::chrono::milliseconds(500)) return;
+    status_.publish(msg::PARTICIPANT_READY, run_id_);
+    last_claim_ = now;
+  }
+
   // Said once per owner seen, not per state (this runs on the receive thread).
   void note_owner(const WriterGuid& owner) {
+    waiting_for_owner_ = true;
     if (owner == last_foreign_owner_) return;
     last_foreign_owner_ = owner;
     spdlog::info(
@@ -315,6 +328,8 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
   fdds::DataWriter* command_writer_ = nullptr;
   WriterGuid own_writer_{};          // command_writer_'s GUID: this process's claim
   WriterGuid last_foreign_owner_{};  // the last other owner a state named (said once)
+  bool waiting_for_owner_ = false;   // the newest state named another owner (listener's lock)
+  std::chrono::steady_clock::time_point last_claim_{};  // READY said (again)
   fdds::DataWriter* checkpoint_writer_ = nullptr;
   fdds::DataReader* store_reader_ = nullptr;
   msg::PlantState plant_state_;

@@ -155,7 +155,7 @@ class PlantRun {
     owners_assigned_ |= 1u << j;
     const bool lost = loop_.assign_owner(j, e.writer());
     if (started_) {
-      spdlog::info("plant: step {}: joint {} handed to writer {} (controller instance {:.0f})", k_,
+      spdlog::warn("plant: step {}: joint {} handed to writer {} (controller instance {:.0f})", k_,
                    j + 1, guid_text(e.writer()), e.value());
     }
     if (lost && !freerun_) loop_.barrier().rejoin(j);

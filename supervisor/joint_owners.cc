@@ -76,6 +76,13 @@ const JointOwners::Claim* JointOwners::owner(int joint) const {
   return j.owner ? &*j.owner : nullptr;
 }
 
+bool JointOwners::knows(int joint, std::uint64_t instance) const {
+  if (joint < 0 || joint >= n_) return false;
+  const Joint& j = joints_[static_cast<std::size_t>(joint)];
+  return (j.owner && j.owner->instance == instance) ||
+         (j.pending && j.pending->instance == instance);
+}
+
 std::optional<std::uint64_t> JointOwners::owner_id(int joint) const {
   const Claim* c = owner(joint);
   if (c == nullptr) return std::nullopt;

@@ -56,6 +56,8 @@ class JointOwners {
   // The id (writer_id of the GUID) of joint j's owner, if any: what the recorder's gate takes.
   std::optional<std::uint64_t> owner_id(int joint) const;
   const Claim* owner(int joint) const;
+  // `instance` is joint j's owner or its pending claim (a READY said again changes nothing).
+  bool knows(int joint, std::uint64_t instance) const;
   // A command for `joint` (0-based, in range) from `writer`: counted and kept if not the owner's.
   // Returns true if it is the owner's. Allocates only for a writer not seen before.
   bool note_command(int joint, const WriterGuid& writer);

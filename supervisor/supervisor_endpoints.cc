@@ -132,8 +132,15 @@ void SupervisorEndpoints::poll_status(PeerTable& peers, JointOwners& owners) {
       continue;
     }
     if (s.run_id() == run_id_ && s.state() == msg::PARTICIPANT_READY) {
-      owners.claim(joint_of(s.participant().to_string()),
-                   {s.instance(), s.command_writer(), s.pid(), s.host().to_string()});
+      const int j = joint_of(s.participant().to_string());
+      const JointOwners::Claim* owner = owners.owner(j);
+      if (owner != nullptr && !owners.knows(j, s.instance())) {
+        spdlog::warn(
+            "supervisor: controller-{} instance {} (pid {}) claims joint {}: handed over "
+            "once instance {} is gone or the joint lost",
+            j + 1, s.instance(), s.pid(), j + 1, owner->instance);
+      }
+      owners.claim(j, {s.instance(), s.command_writer(), s.pid(), s.host().to_string()});
     }
     if (!peers.take(s)) {  // a second plant: the run's is known by then
       const msg::ParticipantStatus* plant = peers.last(0);

@@ -129,7 +129,7 @@ class SupervisorRun {
   void hand_over(std::uint64_t step) {
     for (const JointOwners::Assignment& a : owners_.accept_pending()) {
       io_.write_owner(a, step);
-      spdlog::info("supervisor: step {}: joint {} handed to controller instance {} (pid {} on {})",
+      spdlog::warn("supervisor: step {}: joint {} handed to controller instance {} (pid {} on {})",
                    step, a.joint + 1, a.claim.instance, a.claim.pid, a.claim.host);
     }
   }

@@ -68,6 +68,9 @@ TEST(JointOwnersTest, ARestartedControllerTakesItsJointOnlyOnceTheOwnerIsGoneOrL
   o.start();
   // A second process claims joint 1 while its owner is alive and in charge: not accepted.
   o.claim(0, claim(7, 70));
+  EXPECT_TRUE(o.knows(0, 7));
+  EXPECT_TRUE(o.knows(0, 1));
+  EXPECT_FALSE(o.knows(0, 8));
   EXPECT_TRUE(o.accept_pending().empty());
   EXPECT_EQ(o.owner_id(0), writer_id(guid(10)));
   // The owner's process is gone: the claim is accepted, once.
