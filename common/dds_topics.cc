@@ -118,6 +118,11 @@ fdds::DataReaderQos loop_reader_qos(bool keep_all) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   reliable(qos);
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  // No data-sharing, as on the loop writers: with a writer that allows it (Fast DDS's default: an
+  // outside participant's), a reader reads from the writer's own keep-last pool, and a recorder
+  // that drains in 10 ms batches found those samples overwritten (the supervisor saw none of an
+  // outsider's 2 128 commands under ASan). Delivered into the reader's history instead.
+  qos.data_sharing().off();
   if (keep_all) {
     qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
     // Fast DDS's defaults (10 instances, 400 samples each) were too small: a recorder that

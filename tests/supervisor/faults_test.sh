@@ -398,7 +398,10 @@ PY
       launcher=$!
       started+=("$launcher")
       # The plant's step as it goes (line-buffered: the newest line is the newest state seen).
-      stdbuf -oL "$armloop" echo plant_state --domain "$domain" --duration-s 90 \
+      # stdbuf preloads its library before the sanitizers' runtime, which ASan refuses unless
+      # told (it aborted at once: the run "ended before step 4000" under the asan preset).
+      ASAN_OPTIONS="${ASAN_OPTIONS:-}:verify_asan_link_order=0" \
+        stdbuf -oL "$armloop" echo plant_state --domain "$domain" --duration-s 90 \
         > "$tmp/steps-$point.txt" 2> /dev/null &
       watcher=$!
       started+=("$watcher")
