@@ -264,7 +264,11 @@ PY
     # defaults, the wire types only) is up before the run starts and answers first.
     domain=$1
     outside="$build/tests/outside_participant"
-    scenario="$scen/payload.textproto"
+    # 40 s (20 000 steps, several seconds of lockstep): the supervisor starts with the run and is
+    # matched with the outsider's writer when discovery gets there; a 1 s run (the payload
+    # scenario under ASan) once ended before, and the verdict could only count the plant's
+    # refusals, not name the writer.
+    scenario="$src/tests/supervisor/data/long-40s.textproto"
     "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     "$outside" --domain "$domain" --joint 1 --duration-s 60 > "$tmp/outside.out" 2>&1 &
     outside_pid=$!
