@@ -18,17 +18,6 @@ void reliable(Qos& qos) {
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
 }
 
-// Reliable, transient-local, the newest sample kept: what a late joiner must still get (the
-// scenario, a checkpoint, a status). The writer's and the reader's the same.
-template <class Qos>
-Qos durable(Qos qos) {
-  reliable(qos);
-  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
-  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = 1;
-  return qos;
-}
-
 // Reliable, volatile, the newest sample only: a value that only its latest state matters for
 // (the recorder's progress). The writer's and the reader's the same.
 template <class Qos>
@@ -37,6 +26,15 @@ Qos newest_only(Qos qos) {
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
+  return qos;
+}
+
+// As newest_only, transient-local: what a late joiner must still get (the scenario, a
+// checkpoint, a status). The writer's and the reader's the same.
+template <class Qos>
+Qos durable(Qos qos) {
+  qos = newest_only(qos);
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   return qos;
 }
 

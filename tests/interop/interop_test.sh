@@ -22,11 +22,6 @@ source "$src/tests/supervisor/lib.sh"
 peer="$build/tests/interop/cyclone_peer"
 compare="$src/tests/interop/compare_cyclone.py"
 
-# same_record A B: record.csv and events.csv byte for byte.
-same_record() {
-  cmp -s "$1/record.csv" "$2/record.csv" || fail "record.csv differs: $1 vs $2"
-  cmp -s "$1/events.csv" "$2/events.csv" || fail "events.csv differs: $1 vs $2"
-}
 
 case $case_name in
   cyclone)

@@ -32,15 +32,6 @@ shift 3
 suite=distributed
 source "$src/tests/supervisor/lib.sh"
 
-# same_record A B: record.csv and events.csv byte for byte, and every weight checkpoint.
-same_record() {
-  cmp -s "$1/record.csv" "$2/record.csv" || fail "record.csv differs: $1 vs $2"
-  cmp -s "$1/events.csv" "$2/events.csv" || fail "events.csv differs: $1 vs $2"
-  for w in "$1"/weights-*.textproto; do
-    [[ -e $w ]] || continue
-    cmp -s "$w" "$2/$(basename "$w")" || fail "$(basename "$w") differs"
-  done
-}
 
 case $case_name in
   diverged)

@@ -58,6 +58,16 @@ brief_losses_only() {
   fi
 }
 
+# same_record A B: record.csv and events.csv byte for byte, and every weight checkpoint.
+same_record() {
+  cmp -s "$1/record.csv" "$2/record.csv" || fail "record.csv differs: $1 vs $2"
+  cmp -s "$1/events.csv" "$2/events.csv" || fail "events.csv differs: $1 vs $2"
+  for w in "$1"/weights-*.textproto; do
+    [[ -e $w ]] || continue
+    cmp -s "$w" "$2/$(basename "$w")" || fail "$(basename "$w") differs"
+  done
+}
+
 # writer_commands SUMMARY_JSON JOINT GUID: how many commands for JOINT the verdict says the writer
 # GUID sent (JointOwners' "joint J: N commands from writer GUID, ..."), 0 if it does not name it.
 writer_commands() {
