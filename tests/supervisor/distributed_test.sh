@@ -285,8 +285,13 @@ PY
     n=$(writer_commands "$tmp/run/summary.json" 1 "$guid")
     [[ $n -gt 0 ]] || fail "the verdict does not name writer $guid: $(summary "$tmp/run/summary.json" "d['verdict']['problems']")"
     [[ $n -gt 1000 ]] || fail "the verdict counts only $n of its commands"
+    # The plant refuses every one it reads (some before the supervisor is matched with the
+    # outsider, hence >=), except the answer to the final state N: the plant publishes it after
+    # its last step (it carries the last torque) and reads no command after it, while the
+    # supervisor may still see that answer (it did under ASan).
     refused=$(summary "$tmp/run/summary.json" "d['rejected']['foreign_writer'] + d['rejected']['stale']")
-    [[ $refused -ge $n ]] || fail "the plant refused $refused commands, the supervisor saw $n from the outsider"
+    [[ $refused -ge $((n - 1)) ]] \
+      || fail "the plant refused $refused commands, the supervisor saw $n from the outsider"
     log "outside participant $guid answered first: $n commands, none applied (record identical), verdict names it"
     ;;
   cli)
