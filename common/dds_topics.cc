@@ -63,7 +63,7 @@ fdds::DataWriterQos loop_writer_qos() {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
   reliable(qos);
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  // Keep last 2000 per instance (4 s at 500 Hz): write() never blocks, whatever a reader does.
+  // Keep last kLoopHistoryDepth per instance: write() never blocks, whatever a reader does.
   // It was keep all (blocking up to 2 s) so that a recorder that lagged slowed the writer instead
   // of losing samples; but then any reader that matched and did not acknowledge stalled the loop
   // (issue 18, measured with a Cyclone DDS reader that never took: joints lost, 1 614 instead of
@@ -82,6 +82,13 @@ fdds::DataWriterQos loop_writer_qos() {
   // Heartbeats every 100 ms (Fast DDS: 3 s): after a link outage a reader asks for what it
   // missed on the next heartbeat, so this bounds the recovery (docs/multi-host.md).
   qos.reliable_writer_qos().times.heartbeatPeriod = duration(std::chrono::milliseconds(100));
+  // No heartbeat piggybacked on the data. Fast DDS 2.9 adds one to every sample once the history
+  // is full or its oldest sample is not acknowledged by every reader (StatefulWriter::
+  // send_heartbeat_piggyback_nts_), which is always so beside a reader that does not acknowledge:
+  // each sample then made every healthy reader answer with an ACKNACK (issue 18; beside a stopped
+  // reader, lockstep ran at 0.78 of a clean run's steps/s with them, 0.85 without: same machine,
+  // three runs each). The periodic heartbeat above does the reliability.
+  qos.reliable_writer_qos().disable_heartbeat_piggyback = true;
   qos.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
   return qos;

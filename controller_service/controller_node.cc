@@ -161,13 +161,15 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
         }
       }
     }
-    write_sample(checkpoint_writer_, checkpoints_.final_snapshot(*controller_, steps(), cfg_.name));
-    const auto ack = to_duration(std::chrono::seconds(2));
+    const msg::JointCheckpoint& last =
+        checkpoints_.final_snapshot(*controller_, steps(), cfg_.name);
+    write_sample(checkpoint_writer_, last);
     // The supervisor must hold the last commands (their diagnostics are in the record) and the
-    // checkpoint. The plant has used every command, and may be gone: a killed plant's reader
-    // stays matched until its lease ends, hence the bound.
-    command_writer_->wait_for_acknowledgments(ack);
-    checkpoint_writer_->wait_for_acknowledgments(ack);
+    // final checkpoint. The commands it holds once the plant said DONE (the plant waits for the
+    // recorder's complete record first); the checkpoint once its store serves it back. Their
+    // word, not an acknowledgement from every matched reader: a reader that never acknowledged
+    // held this end 2 s per writer (issue 18). Bounded: the supervisor may be gone.
+    wait_until_stored(last);
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(steps()));
     spdlog::info("{}: done, {} steps", status_.name(), steps());
     return 0;
@@ -271,6 +273,27 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
           "{}: restarted mid-run: resumed from the checkpoint of step {} ({:.3f} s after "
           "start)",
           status_.name(), c.step(), since_start());
+    }
+  }
+
+  // Until the supervisor's checkpoint store serves `sent` back (at most 2 s).
+  void wait_until_stored(const msg::JointCheckpoint& sent) {
+    msg::JointCheckpoint stored;
+    const bool held = dds::wait_until(
+        [&] {
+          while (dds::take_valid(store_reader_, stored)) {
+            if (stored.run_id() == sent.run_id() && stored.joint() == sent.joint() &&
+                stored.step() == sent.step() &&
+                stored.checkpoint_text() == sent.checkpoint_text()) {
+              return true;
+            }
+          }
+          return false;
+        },
+        [] { return stop_requested(); }, std::chrono::seconds(2));
+    if (!held) {
+      spdlog::warn("{}: the supervisor did not confirm the final checkpoint within 2 s",
+                   status_.name());
     }
   }
 

@@ -68,10 +68,4 @@ bool PlantEndpoints::write_state(msg::PlantState& s) {
 
 void PlantEndpoints::write_statistics(msg::LoopStatistics& s) { stats_writer_->write(&s); }
 
-void PlantEndpoints::flush(std::chrono::seconds timeout) {
-  const auto ack = dds::to_duration(timeout);
-  state_writer_->wait_for_acknowledgments(ack);
-  stats_writer_->wait_for_acknowledgments(ack);
-}
-
 }  // namespace armloop::plant

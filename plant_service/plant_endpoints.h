@@ -33,11 +33,9 @@ class PlantEndpoints {
 
   // Writers take the sample by reference: DDS serializes it, never keeps or changes it.
   void write_joint_state(int joint0, msg::JointState& s);
-  // False when a reliable reader held the keep-all history full for max_blocking_time.
+  // False when DDS refused the sample (keep last: never for a slow reader; resource limits).
   bool write_state(msg::PlantState& s);
   void write_statistics(msg::LoopStatistics& s);
-  // Waits (bounded) until the last state and statistics are acknowledged.
-  void flush(std::chrono::seconds timeout);
 
   const std::vector<fdds::DataReader*>& command_readers() const { return command_readers_; }
   fdds::DataReader* event_reader() const { return event_reader_; }

@@ -194,10 +194,10 @@ class PlantRun {
   void publish_state(std::uint64_t k) {
     loop_.fill_state(k, state_);
     if (!io_.write_state(state_) && !recorder_drop_warned_) {
-      // A reliable reader held the keep-all history full for max_blocking_time: this step's
-      // record is lost (the supervisor names the step). Said once; rare by construction.
+      // DDS refused it (the writers keep last, so not for a slow reader): this step's record
+      // is lost (the supervisor names the step). Said once; rare by construction.
       recorder_drop_warned_ = true;
-      spdlog::warn("plant: step {}: PlantState not sent (a recorder did not keep up for 2 s)", k);
+      spdlog::warn("plant: step {}: PlantState not sent (DDS refused the write)", k);
     }
   }
 
@@ -281,14 +281,32 @@ class PlantRun {
   // progress from the supervisor's participant only when near the window (not every step).
   bool recorder_behind(std::uint64_t k) {
     if (recorder_unheld_ || k <= recorder_step_ + dds::kRecorderWindowSteps) return false;
+    take_progress();
+    return k > recorder_step_ + dds::kRecorderWindowSteps;
+  }
+
+  void take_progress() {
     msg::RecorderProgress p;
     fdds::SampleInfo info;
     while (io_.progress_reader()->take_next_sample(&p, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data || p.run_id() != run_id_) continue;
       if (!received_.from_supervisor(dds::writer_guid(info.publication_handle))) continue;
       recorder_step_ = std::max<std::uint64_t>(recorder_step_, p.step());
+      recorder_complete_ = recorder_complete_ || p.complete();
     }
-    return k > recorder_step_ + dds::kRecorderWindowSteps;
+  }
+
+  // The end of the run (state N, or the diverged state, and the final statistics are out): DONE
+  // only once the recorder says its record is complete, or after 2 s (a recorder that is gone).
+  // The recorder's word, not an acknowledgement from every matched reader: a reader that never
+  // acknowledged held the end 2 s per writer, and lockstep's steps/s with it (issue 18).
+  void wait_for_recorder() {
+    dds::wait_until(
+        [&] {
+          take_progress();
+          return recorder_complete_;
+        },
+        [] { return stop_requested(); }, std::chrono::seconds(2));
   }
 
   // Lockstep: state k_ (just reached) out of bounds. Kept for the end of the run.
@@ -304,7 +322,7 @@ class PlantRun {
     spdlog::error("plant: {}", why);
     publish_state(k_);
     publish_statistics(true);
-    io_.flush(std::chrono::seconds(2));
+    wait_for_recorder();
     status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(k_), why);
     return 0;
   }
@@ -329,6 +347,7 @@ class PlantRun {
   std::uint64_t foreign_events_ = 0;   // events from another participant than the supervisor's
   std::uint64_t recorder_step_ = 0;    // the newest state the recorder reported taken
   bool recorder_unheld_ = false;       // the recorder stalled: no more waiting for it
+  bool recorder_complete_ = false;     // the recorder said its record is complete
   msg::ScenarioEvent event_;
   std::uint64_t k_ = 0;
   std::int64_t published_ns_ = 0;
@@ -532,7 +551,7 @@ int PlantRun::run() {
   if (rc != 0) return rc;
   publish_state(cfg_.steps);  // state N carries the torque of the last step
   publish_statistics(true);
-  io_.flush(std::chrono::seconds(2));
+  wait_for_recorder();
   status_.publish(msg::PARTICIPANT_DONE, run_id_, static_cast<std::uint32_t>(cfg_.steps));
   spdlog::info("plant: done, {} steps", cfg_.steps);
   return 0;

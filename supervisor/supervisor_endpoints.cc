@@ -47,13 +47,15 @@ void SupervisorEndpoints::write_event(msg::EventKind kind, std::uint64_t step, d
   event_writer_->write(&e);
 }
 
-void SupervisorEndpoints::write_progress() {
-  if (newest_state_ == progress_sent_) return;
+void SupervisorEndpoints::write_progress(bool complete) {
+  if (newest_state_ == progress_sent_ && complete == complete_sent_) return;
   msg::RecorderProgress p;
   p.run_id(run_id_);
   p.step(newest_state_);
+  p.complete(complete);
   progress_writer_->write(&p);
   progress_sent_ = newest_state_;
+  complete_sent_ = complete;
 }
 
 void SupervisorEndpoints::write_owner(const JointOwners::Assignment& a, std::uint64_t step) {

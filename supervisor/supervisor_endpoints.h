@@ -36,9 +36,10 @@ class SupervisorEndpoints {
   // plant's gate); every other writer's counted and named by `owners` —, then the plant's
   // statistics, then checkpoints (kept, served again). True if a state or command arrived.
   bool drain(StepRecorder& recorder, JointOwners& owners);
-  // RecorderProgress: the newest state taken so far, if it moved since the last call (lockstep's
-  // flow control: the plant waits while it is too far ahead of it).
-  void write_progress();
+  // RecorderProgress: the newest state taken so far and whether the record is `complete`, if
+  // either changed since the last call (lockstep's flow control: the plant waits while it is too
+  // far ahead of it; and at the end, until the record is complete).
+  void write_progress(bool complete);
 
   // Every status sample and departure into the peer table (a second plant process is warned of),
   // and the controllers' claims and departures into `owners`.
@@ -63,6 +64,7 @@ class SupervisorEndpoints {
   fdds::DataWriter* progress_writer_ = nullptr;
   std::uint32_t newest_state_ = 0;   // the newest PlantState step of this run taken
   std::uint32_t progress_sent_ = 0;  // the step the last RecorderProgress said
+  bool complete_sent_ = false;       // and whether it said complete
   std::map<int, std::string> checkpoints_;
   msg::PlantState state_;
   msg::JointCommand command_;

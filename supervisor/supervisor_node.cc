@@ -201,9 +201,11 @@ class SupervisorRun {
       // processes; docs/performance.md). The readers keep every sample meanwhile.
       std::this_thread::sleep_for(kRecordBatch);
       if (drain()) last_sample = Clock::now();
-      io_.write_progress();  // lockstep's flow control toward this recorder
       poll_status();
       const std::uint64_t recorded = recorder_->advance();
+      // Lockstep's flow control toward this recorder, and the end: the plant says DONE once the
+      // record is complete (its final statistics in too: the summary's loop figures).
+      io_.write_progress(recorder_->finished() && recorder_->run_statistics().has_value());
       hand_over(recorded);
       try {
         stream_->flush();  // what was handed on reaches the kernel: a kill keeps it
@@ -239,9 +241,11 @@ class SupervisorRun {
   }
 
   void collect_checkpoints() {
-    // Each controller writes its checkpoint before it reports DONE; wait for those briefly.
+    // Each controller writes its checkpoint, waits for the store to serve it back, then reports
+    // DONE; wait for those briefly, serving the checkpoints meanwhile.
     dds::wait_until(
         [&] {
+          io_.take_checkpoints();
           poll_status();
           return peers_.controllers_finished();
         },

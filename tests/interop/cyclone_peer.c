@@ -12,10 +12,14 @@
  *       plausible, current-looking command from a writer that owns nothing). Prints its GUID as
  *       Fast DDS spells it ("guid 01.0f....|0.0.1.3") and "written N".
  *   cyclone_peer stall MODE DURATION_S DOMAIN
- *       Misbehaving readers on every topic for DURATION_S: MODE "never_take" keeps 1 sample of
- *       history per reader (keep all) and never takes, so it cannot accept (acknowledge) more;
- *       MODE "plain" reads nothing either but is meant to be stopped with SIGSTOP by the caller
- *       once matched (prints "matched" when every topic has a writer).
+ *       Misbehaving readers on every topic for DURATION_S, reliable, keep all, never taking:
+ *       MODE "never_take" lets its history grow (Cyclone acknowledges what it holds); MODE
+ *       "plain" is the same but meant to be stopped with SIGSTOP by the caller once matched, so
+ *       that it neither reads nor acknowledges (prints "matched" when every topic has a writer).
+ *       (A reader with room for 1 sample, keep all, cannot acknowledge more either, but it
+ *       blocks Cyclone's own delivery queue, and with it the peer's discovery of later writers:
+ *       it then matched nothing on half the topics, and made no test of armloop.) At the end
+ *       (DURATION_S or SIGTERM) prints "<topic> matched <most writers at once>" per topic.
  */
 #include <inttypes.h>
 #include <signal.h>
@@ -72,7 +76,7 @@ static dds_qos_t* partition_qos(int partitioned, const char* partition) {
   return q;
 }
 
-static dds_entity_t make_reader(dds_entity_t pp, const topic_spec* t, int stall_history) {
+static dds_entity_t make_reader(dds_entity_t pp, const topic_spec* t) {
   dds_entity_t topic = check(dds_create_topic(pp, t->desc, t->name, NULL, NULL), t->name);
   dds_qos_t* sq = partition_qos(t->partitioned, "joint-*");
   dds_entity_t sub = check(dds_create_subscriber(pp, sq, NULL), "subscriber");
@@ -81,7 +85,6 @@ static dds_entity_t make_reader(dds_entity_t pp, const topic_spec* t, int stall_
   dds_qset_reliability(rq, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(rq, t->durable ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(rq, DDS_HISTORY_KEEP_ALL, 0);
-  if (stall_history) dds_qset_resource_limits(rq, 1, DDS_LENGTH_UNLIMITED, 1);
   dds_entity_t rd = check(dds_create_reader(sub, topic, rq, NULL), "reader");
   dds_delete_qos(rq);
   return rd;
@@ -176,7 +179,7 @@ static int run_read(const char* dir, double duration, dds_domainid_t domain) {
   int max_matched[N_TOPICS] = {0};
   FILE* scenario_text = NULL;
   for (int i = 0; i < N_TOPICS; ++i) {
-    rd[i] = make_reader(pp, &topics[i], 0);
+    rd[i] = make_reader(pp, &topics[i]);
     char path[4096];
     snprintf(path, sizeof path, "%s/%s.csv", dir, strchr(topics[i].name, '/') + 1);
     out[i] = fopen(path, "w");
@@ -228,7 +231,7 @@ static int run_read(const char* dir, double duration, dds_domainid_t domain) {
 
 static int run_write(int joint, long count, double duration, dds_domainid_t domain) {
   dds_entity_t pp = check(dds_create_participant(domain, NULL, NULL), "participant");
-  dds_entity_t state_rd = make_reader(pp, &topics[0], 0);
+  dds_entity_t state_rd = make_reader(pp, &topics[0]);
   dds_entity_t topic = check(
       dds_create_topic(pp, &armloop_msg_JointCommand_desc, "armloop/joint_command", NULL, NULL),
       "topic");
@@ -284,25 +287,40 @@ static int run_write(int joint, long count, double duration, dds_domainid_t doma
   return 0;
 }
 
+static volatile sig_atomic_t stop_requested = 0;
+static void on_terminate(int sig) {
+  (void)sig;
+  stop_requested = 1;
+}
+
 static int run_stall(const char* mode, double duration, dds_domainid_t domain) {
+  signal(SIGTERM, on_terminate); /* ends early, still printing what matched */
   dds_entity_t pp = check(dds_create_participant(domain, NULL, NULL), "participant");
   dds_entity_t rd[N_TOPICS];
-  const int never_take = strcmp(mode, "never_take") == 0;
-  for (int i = 0; i < N_TOPICS; ++i) rd[i] = make_reader(pp, &topics[i], never_take);
+  if (strcmp(mode, "never_take") != 0 && strcmp(mode, "plain") != 0) {
+    fprintf(stderr, "cyclone_peer: stall MODE is never_take or plain, got %s\n", mode);
+    return 2;
+  }
+  for (int i = 0; i < N_TOPICS; ++i) rd[i] = make_reader(pp, &topics[i]);
   const double end = now_s() + duration;
   int said = 0;
-  while (now_s() < end) {
-    if (!said) {
-      int all = 1;
-      for (int i = 0; i < N_TOPICS; ++i) all = all && matched_writers(rd[i]) > 0;
-      if (all) {
-        printf("matched\n");
-        fflush(stdout);
-        said = 1;
-      }
+  int max_matched[N_TOPICS] = {0};
+  while (now_s() < end && !stop_requested) {
+    int all = 1;
+    for (int i = 0; i < N_TOPICS; ++i) {
+      const int m = matched_writers(rd[i]);
+      if (m > max_matched[i]) max_matched[i] = m;
+      all = all && m > 0;
+    }
+    if (all && !said) {
+      printf("matched\n");
+      fflush(stdout);
+      said = 1;
     }
     dds_sleepfor(DDS_MSECS(20));
   }
+  for (int i = 0; i < N_TOPICS; ++i) printf("%s matched %d\n", topics[i].name, max_matched[i]);
+  fflush(stdout);
   dds_delete(pp);
   return 0;
 }

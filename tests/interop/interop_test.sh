@@ -9,9 +9,10 @@
 #             scenario's text, statuses, checkpoints, statistics); a Cyclone command writer for
 #             joint 2 meanwhile: its commands are refused and counted, the record is the
 #             in-process one, and the verdict (degraded) names its writer's GUID
-#   stall     a Cyclone peer whose readers never take (room for 1 sample each) and one stopped with
-#             SIGSTOP, on every topic of a lockstep run: the record is the in-process one, nothing
-#             lost, verdict ok (no reader can stall the loop)
+#   stall     a Cyclone peer whose readers never take (keep all), and one stopped
+#             with SIGSTOP, each on every topic of a lockstep run: the record is the in-process
+#             one, nothing lost, verdict ok, steps/s against clean runs alternated with them (no
+#             reader can stall the loop)
 set -euo pipefail
 build=$1
 src=$2
@@ -61,38 +62,67 @@ case $case_name in
   stall)
     # issue 18: one Cyclone reader that matched and never acknowledged (joint_command, keep all
     # with room for 1 sample) stalled controller 1 at step 3 527, joint 1 was lost and the record
-    # differed from in-process. Two misbehaving peers on every topic: one whose readers never take
-    # and have room for 1 sample each, one stopped with SIGSTOP once matched (it neither takes nor
-    # acknowledges, and its participant stays alive to Fast DDS for its lease, 10 s). The loop
-    # must not care: the record is the in-process one, nothing lost, no joint lost (verdict ok).
-    # (How much the extra readers cost in steps/s is a measurement: scripts/bench-interop.)
+    # differed from in-process. Two misbehaving peers, each on every topic of its own run: one
+    # whose readers never take (keep all: their histories grow), one stopped with SIGSTOP once
+    # matched (it neither takes nor acknowledges, and its participant stays alive to Fast DDS for
+    # its lease, 10 s). The loop must not care: the record is the in-process one, nothing lost, no
+    # joint lost (verdict ok). (Both peers at once do not make a test of armloop: the stopped
+    # Cyclone participant stalls the other one's own discovery, which then matches nothing.)
+    # Clean and misbehaved runs alternate, twice each; their steps/s are reported, and must stay
+    # above half the clean runs' (the stall this replaced ran at 0.46; what the bench costs
+    # beside such a reader is a figure: scripts/bench-interop, docs/interfaces.md).
     domain=$1
     scenario="$src/tests/supervisor/data/long-40s.textproto"
     "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
-    "$peer" stall never_take 120 "$domain" > "$tmp/never_take.out" 2>&1 &
-    started+=("$!")
-    "$peer" stall plain 120 "$domain" > "$tmp/stopped.out" 2>&1 &
-    stopped=$!
-    started+=("$stopped")
-    rc=0
-    "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$tmp/run" --no-figures \
-      > "$tmp/run.out" 2>&1 &
-    run=$!
-    started+=("$run")
-    for _ in $(seq 300); do
-      grep -q "^matched" "$tmp/stopped.out" && break
-      sleep 0.05
+    steps_per_s() { summary "$1/summary.json" "round(d['timing']['steps_per_second'])"; }
+    stop_peer() {  # SIGTERM: the peer prints what it matched and ends; SIGKILL after 5 s
+      kill -CONT "$1" 2> /dev/null || true
+      kill -TERM "$1" 2> /dev/null || true
+      for _ in $(seq 50); do kill -0 "$1" 2> /dev/null || break; sleep 0.1; done
+      kill -KILL "$1" 2> /dev/null || true
+      wait "$1" 2> /dev/null || true
+    }
+    declare -A sum=([clean]=0 [never_take]=0 [stopped]=0)
+    for round in 1 2; do
+      for case_ in clean never_take stopped; do
+        run="$tmp/$case_$round"
+        peer_pid=""
+        if [[ $case_ != clean ]]; then
+          mode=never_take
+          [[ $case_ == stopped ]] && mode=plain
+          "$peer" stall "$mode" 120 "$domain" > "$run.peer" 2>&1 &
+          peer_pid=$!
+          started+=("$peer_pid")
+        fi
+        rc=0
+        "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$run" --no-figures \
+          > "$run.out" 2>&1 &
+        runner=$!
+        started+=("$runner")
+        if [[ $case_ != clean ]]; then
+          for _ in $(seq 300); do
+            grep -q "^matched" "$run.peer" && break
+            sleep 0.05
+          done
+          grep -q "^matched" "$run.peer" || fail "$case_ (round $round): the peer never matched every topic at once"
+          [[ $case_ == stopped ]] && kill -STOP "$peer_pid"
+        fi
+        wait "$runner" || rc=$?
+        # Ended now, not left to their 120 s: the next run's processes must not meet them.
+        [[ -n $peer_pid ]] && stop_peer "$peer_pid"
+        [[ $rc -eq 0 ]] || fail "$case_ (round $round): exit $rc (verdict $(summary "$run/summary.json" "d['verdict']['status']"))"
+        same_record "$tmp/ref" "$run"
+        lost=$(summary "$run/summary.json" "d['samples_lost']")
+        [[ $lost -eq 0 ]] || fail "$case_ (round $round): $lost samples lost"
+        sum[$case_]=$((sum[$case_] + $(steps_per_s "$run")))
+      done
     done
-    grep -q "^matched" "$tmp/stopped.out" || fail "the peer to stop never matched every topic"
-    kill -STOP "$stopped"
-    wait "$run" || rc=$?
-    kill -CONT "$stopped" 2> /dev/null || true
-    [[ $rc -eq 0 ]] || fail "the run beside misbehaving readers: exit $rc (verdict $(summary "$tmp/run/summary.json" "d['verdict']['status']"))"
-    same_record "$tmp/ref" "$tmp/run"
-    lost=$(summary "$tmp/run/summary.json" "d['samples_lost']")
-    [[ $lost -eq 0 ]] || fail "$lost samples lost"
-    grep -q "^matched" "$tmp/never_take.out" || fail "the never-taking peer did not match every topic"
-    log "beside a never-taking and a stopped reader on every topic: record identical, verdict ok, $(summary "$tmp/run/summary.json" "round(d['timing']['steps_per_second'])") steps/s"
+    for case_ in never_take stopped; do
+      ratio=$("$py" -c "import sys; print('%.2f' % (int(sys.argv[1]) / int(sys.argv[2])))" "${sum[$case_]}" "${sum[clean]}")
+      log "beside a $case_ reader on every topic: records identical, verdict ok, $((sum[$case_] / 2)) steps/s against $((sum[clean] / 2)) clean (ratio $ratio)"
+      "$py" -c "import sys; sys.exit(0 if int(sys.argv[1]) >= 0.5 * int(sys.argv[2]) else 1)" "${sum[$case_]}" "${sum[clean]}" \
+        || fail "lockstep beside a $case_ reader ran at $ratio of a clean run's steps/s (the stall it replaced: 0.46)"
+    done
     ;;
   *)
     fail "unknown case $case_name"
