@@ -19,8 +19,8 @@ armloop_library(cli SOURCES cli.cc stop_signal.cc HEADERS cli.h stop_signal.h
 # Fast DDS runtime conventions shared by the services: participant and profiles, topics and QoS,
 # status handshake. Thin: no control logic here.
 armloop_library(dds_runtime
-  SOURCES dds_participant.cc dds_topics.cc dds_status.cc
-  HEADERS dds_participant.h dds_topics.h dds_status.h loop_listener.h
+  SOURCES dds_participant.cc dds_topics.cc dds_status.cc matched_readers.cc
+  HEADERS dds_participant.h dds_topics.h dds_status.h loop_listener.h matched_readers.h
   PUBLIC_DEPS armloop::dds_types common cli
   PRIVATE_DEPS input_file spdlog::spdlog)
 target_compile_definitions(dds_runtime PRIVATE

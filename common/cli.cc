@@ -10,7 +10,10 @@
 #include <cerrno>
 #include <cstring>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "common/errors.h"
 #include "common/stop_signal.h"
@@ -34,10 +37,22 @@ int parse(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << app.get_name() << ": " << e.what() << "\nRun with --help for usage.\n";
+    std::cerr << app.get_name() << ": " << unknown_command(app).value_or(e.what())
+              << "\nRun with --help for usage.\n";
     return kExitUsage;
   }
   return -1;
+}
+
+std::optional<std::string> unknown_command(const CLI::App& app) {
+  // CLI11 says "A subcommand is required" for `armloop bogus`: the word is left over, unnamed.
+  const auto defined = app.get_subcommands([](const CLI::App*) { return true; });
+  if (defined.empty() || !app.get_subcommands().empty()) return std::nullopt;
+  const std::vector<std::string> left = app.remaining();
+  if (left.empty() || left.front().rfind("-", 0) == 0) return std::nullopt;
+  std::string names;
+  for (const CLI::App* sub : defined) names += (names.empty() ? "" : ", ") + sub->get_name();
+  return "unknown command '" + left.front() + "' (commands: " + names + ")";
 }
 
 void apply_log_level(const std::string& level) {

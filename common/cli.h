@@ -23,6 +23,9 @@ void add_common_flags(CLI::App& app, const std::string& version, std::string& lo
 // Parses argv. Returns -1 when the program should go on, or the exit code to return now
 // (0 after --help/--version, kExitUsage after a parse error, with the message on stderr).
 int parse(CLI::App& app, int argc, char** argv);
+// After a failed parse of an app with subcommands, none chosen: "unknown command 'X' (commands:
+// run, compare, …)" when the first word left over is not a flag, else nothing.
+std::optional<std::string> unknown_command(const CLI::App& app);
 
 // Applies a --log-level value to spdlog's default logger (stderr). Throws ConfigError if unknown.
 void apply_log_level(const std::string& level);

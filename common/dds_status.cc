@@ -88,6 +88,14 @@ bool StatusWatch::next(msg::ParticipantStatus& sample, Gone& gone) {
   return false;
 }
 
+std::vector<WriterGuid> StatusWatch::writers_named(const std::string& name) const {
+  std::vector<WriterGuid> out;
+  for (const Writer& w : writers_) {
+    if (w.who.name == name) out.push_back(writer_guid(w.handle));
+  }
+  return out;
+}
+
 std::string state_name(msg::ParticipantState state) {
   switch (state) {
     case msg::PARTICIPANT_STARTING:

@@ -87,6 +87,10 @@ class StatusWatch {
   // `gone` to a participant whose process is gone (then returns true with no sample), else
   // clears it: what a process said before it went comes before the news that it went.
   bool next(msg::ParticipantStatus& sample, Gone& gone);
+  // The status writers of the participants named `name` ("plant") whose samples next() has taken:
+  // how a process finds a peer's participant (its GUID prefix) for a ready condition
+  // (matched_readers.h). Start-up only (it allocates).
+  std::vector<WriterGuid> writers_named(const std::string& name) const;
 
  private:
   struct Writer {

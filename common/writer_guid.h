@@ -21,6 +21,15 @@ inline bool is_null(const WriterGuid& g) {
   return true;
 }
 
+// True if both GUIDs are of one participant (the same 12-byte RTPS prefix): a writer and a reader
+// of one process, e.g. the plant's state writer and its command readers.
+inline bool same_participant(const WriterGuid& a, const WriterGuid& b) {
+  for (std::size_t i = 0; i < 12; ++i) {
+    if (a[i] != b[i]) return false;
+  }
+  return true;
+}
+
 // The 64-bit id the command gates compare (FNV-1a over the 16 bytes): what
 // dds::writer_id(SampleInfo::publication_handle) gives for the same writer.
 inline std::uint64_t writer_id(const WriterGuid& g) {

@@ -16,6 +16,7 @@
 #include "common/dds_topics.h"
 #include "common/errors.h"
 #include "common/loop_listener.h"
+#include "common/matched_readers.h"
 #include "common/stop_signal.h"
 #include "controller_service/checkpoint_keeper.h"
 #include "controller_service/command_faults.h"
@@ -61,10 +62,11 @@ std::uint64_t random_id() {
 // arrives on that same receive thread: it answers on the main thread.
 class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
  public:
-  ControllerRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
-                const contract::ReceivedScenario& rs, const ControllerSpec& spec,
-                const ControllerNodeOptions& options)
+  ControllerRun(dds::Participant& p, dds::MatchedReaders& matched, dds::LoopListener& listener,
+                dds::StatusPublisher& status, const contract::ReceivedScenario& rs,
+                const ControllerSpec& spec, const ControllerNodeOptions& options)
       : p_(p),
+        matched_(matched),
         listener_(listener),
         status_(status),
         cfg_(rs.basics),
@@ -75,7 +77,8 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
         responder_(cfg_, options.joint, run_id_, random_id(), *controller_),
         checkpoints_(*controller_, options.joint, run_id_, cfg_.checkpoint_period_steps),
         faults_(cfg_.fault_script, options.joint),
-        plant_(run_id_) {
+        plant_(run_id_),
+        supervisor_(rs.writer) {
     // Its own joint's partition only: the scheme is decentralized (docs/interfaces.md).
     fdds::Topic* joint_topic = p_.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
     // Every state, in order (keep all): the controller's delay lines (eq. 2) need consecutive
@@ -93,7 +96,7 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
           3 * std::chrono::microseconds(static_cast<std::int64_t>(std::llround(cfg_.dt() * 1e6))));
     }
     command_writer_ = p_.writer(p_.topic<msg::JointCommandPubSubType>(dds::kCommandTopic),
-                                command_qos, dds::joint_partition(options.joint));
+                                command_qos, &matched_, dds::joint_partition(options.joint));
     own_writer_ = dds::writer_guid(command_writer_);
     checkpoint_writer_ = p_.writer(p_.topic<msg::JointCheckpointPubSubType>(dds::kCheckpointTopic),
                                    dds::durable_writer_qos());
@@ -108,19 +111,30 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
   }
 
   int run() {
-    // Ready: the plant's state writer, and the plant and the supervisor as command readers.
+    // Ready: the plant's state writer, and the plant and the supervisor as command readers, by
+    // name (matched_readers.h): a count of command readers is met by any reader of this joint's
+    // partition (an `armloop echo joint_command` that joined first made it once, and command 0
+    // never went to the plant). The plant is the participant whose status says "plant".
     const bool matched = dds::wait_until(
         [&] {
-          return subscription_matches(state_reader_) >= 1 &&
-                 (!centralized_ || subscription_matches(arm_reader_) >= 1) &&
-                 publication_matches(command_writer_) >= 2;
+          plant_finished();  // takes the statuses: the plant's participant, or its failure
+          return plant_.failed() ||
+                 (subscription_matches(state_reader_) >= 1 &&
+                  (!centralized_ || subscription_matches(arm_reader_) >= 1) &&
+                  commands_reach_plant() && matched_.matched_with(command_writer_, supervisor_));
         },
         [] { return stop_requested(); }, options_.ready_timeout);
+    if (plant_.failed()) return 1;
     if (!matched) {
-      return fail(stop_requested()
-                      ? "stopped before the run started"
-                      : "the plant or the supervisor did not match within " +
-                            std::to_string(options_.ready_timeout.count() / 1000) + " s");
+      return fail(
+          stop_requested()
+              ? "stopped before the run started"
+              : "not matched within " + std::to_string(options_.ready_timeout.count() / 1000) +
+                    " s: the plant's joint state writer " +
+                    (subscription_matches(state_reader_) >= 1 ? "yes" : "no") +
+                    ", the plant's command reader " + (commands_reach_plant() ? "yes" : "no") +
+                    ", the supervisor's command reader " +
+                    (matched_.matched_with(command_writer_, supervisor_) ? "yes" : "no"));
     }
     spdlog::debug("{}: matched after {:.3f} s", status_.name(), since_start());
     resume_if_restarted();
@@ -297,6 +311,15 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
     }
   }
 
+  // The command writer is matched with a reader of the plant's participant (any process that
+  // said "plant" on armloop/status: a plant started again has another participant).
+  bool commands_reach_plant() const {
+    for (const WriterGuid& plant : status_watch_->writers_named("plant")) {
+      if (matched_.matched_with(command_writer_, plant)) return true;
+    }
+    return false;
+  }
+
   // The plant published DONE (the run is over) or FAILED (this process ends too).
   bool plant_finished() {
     msg::ParticipantStatus s;
@@ -333,6 +356,7 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
   }
 
   dds::Participant& p_;
+  dds::MatchedReaders& matched_;  // the command writer's matched readers, by participant
   dds::LoopListener& listener_;
   dds::StatusPublisher& status_;
   const contract::RunBasics& cfg_;
@@ -344,6 +368,7 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
   CheckpointKeeper checkpoints_;  // the periodic and final snapshots; the resume point
   CommandFaults faults_;          // this joint's drop/delay windows (faults.script)
   PlantWatch plant_;              // the run's plant: under way, done, failed, gone
+  WriterGuid supervisor_;         // the scenario's writer: the supervisor's participant
   fdds::DataReader* state_reader_ = nullptr;
   fdds::DataReader* arm_reader_ = nullptr;
   fdds::DataReader* status_reader_ = nullptr;
@@ -364,7 +389,8 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
 
 int run_controller_node(const ControllerNodeOptions& options) {
   const std::string name = "controller-" + std::to_string(options.joint);
-  dds::LoopListener listener;  // outlives the participant's readers (loop_listener.h)
+  dds::LoopListener listener;   // outlives the participant's readers (loop_listener.h)
+  dds::MatchedReaders matched;  // and its writers (matched_readers.h)
   dds::Participant participant(options.domain, options.profile, "armloop-" + name);
   dds::StatusPublisher status(participant, name);
   spdlog::debug(
@@ -395,7 +421,7 @@ int run_controller_node(const ControllerNodeOptions& options) {
     return 1;
   }
   try {
-    ControllerRun run(participant, listener, status, *received, spec, options);
+    ControllerRun run(participant, matched, listener, status, *received, spec, options);
     const int rc = run.run();
     status.flush();
     return rc;

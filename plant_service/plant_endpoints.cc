@@ -7,14 +7,16 @@ namespace armloop::plant {
 using dds::publication_matches;
 using dds::subscription_matches;
 
-PlantEndpoints::PlantEndpoints(dds::Participant& p, int joints, std::chrono::microseconds period) {
-  state_writer_ =
-      p.writer(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic), dds::loop_writer_qos());
+PlantEndpoints::PlantEndpoints(dds::Participant& p, dds::MatchedReaders& matched, int joints,
+                               std::chrono::microseconds period)
+    : matched_(matched) {
+  state_writer_ = p.writer(p.topic<msg::PlantStatePubSubType>(dds::kPlantStateTopic),
+                           dds::loop_writer_qos(), &matched);
   fdds::Topic* joint_topic = p.topic<msg::JointStatePubSubType>(dds::kJointStateTopic);
   joint_writers_.reserve(static_cast<std::size_t>(joints));
   for (int i = 0; i < joints; ++i) {
-    joint_writers_.push_back(
-        p.writer(joint_topic, dds::joint_state_writer_qos(), dds::joint_partition(i + 1)));
+    joint_writers_.push_back(p.writer(joint_topic, dds::joint_state_writer_qos(), &matched,
+                                      dds::joint_partition(i + 1)));
   }
   // Keep all: every command is taken and checked (a flood on a joint's instance cannot push the
   // owner's command out of a keep-last history before the gate sees it).

@@ -12,6 +12,7 @@
 
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
+#include "common/matched_readers.h"
 #include "idl/armloopPubSubTypes.h"
 
 namespace armloop::plant {
@@ -21,7 +22,9 @@ namespace fdds = eprosima::fastdds::dds;
 class PlantEndpoints {
  public:
   // `period`: free-run's step (the command readers' deadline is 3 periods); 0 in lockstep.
-  PlantEndpoints(dds::Participant& p, int joints, std::chrono::microseconds period);
+  // `matched`: the process's record of its writers' matches (outlives the participant's writers).
+  PlantEndpoints(dds::Participant& p, dds::MatchedReaders& matched, int joints,
+                 std::chrono::microseconds period);
 
   // Matched right now: joints whose partition has a command writer (its controller) and a
   // joint-state reader, and readers of PlantState (the recorder, centralized controllers).
@@ -30,6 +33,15 @@ class PlantEndpoints {
   int state_readers_matched() const;
   // "command writers a/n, joint-state readers b/n, plant-state readers c/m" for a readiness error.
   std::string matches(int state_readers_expected) const;
+  // Named, not counted (matched_readers.h): joint i's state writer (0-based) is matched with a
+  // reader of `peer`'s participant (its owner), the PlantState writer with one of `peer`'s (the
+  // supervisor's).
+  bool joint_writer_matched_with(int joint0, const WriterGuid& peer) const {
+    return matched_.matched_with(joint_writers_[static_cast<std::size_t>(joint0)], peer);
+  }
+  bool state_writer_matched_with(const WriterGuid& peer) const {
+    return matched_.matched_with(state_writer_, peer);
+  }
 
   // Writers take the sample by reference: DDS serializes it, never keeps or changes it.
   void write_joint_state(int joint0, msg::JointState& s);
@@ -43,6 +55,7 @@ class PlantEndpoints {
   dds::StatusWatch& status_watch() { return *status_watch_; }
 
  private:
+  const dds::MatchedReaders& matched_;
   fdds::DataWriter* state_writer_ = nullptr;
   std::vector<fdds::DataWriter*> joint_writers_;  // [i]: joint i + 1's partition
   fdds::DataWriter* stats_writer_ = nullptr;

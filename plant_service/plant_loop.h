@@ -57,6 +57,8 @@ class PlantLoop {
   // now on joint i (0-based) takes commands from `writer` only, and its JointState names it.
   // Returns true if the joint is lost (the caller lets a lockstep barrier wait for it again).
   bool assign_owner(int i, const WriterGuid& writer);
+  // Joint i's owner (0-based; null before the handshake names one).
+  const WriterGuid& owner(int i) const { return owners_[static_cast<std::size_t>(i)]; }
   // Applies the payload events due at step k, late ones at once; `note(const EventNote&)` is
   // called for each late or refused one (the node warns).
   template <typename Note>

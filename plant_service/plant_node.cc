@@ -16,6 +16,7 @@
 #include "common/dds_topics.h"
 #include "common/errors.h"
 #include "common/loop_listener.h"
+#include "common/matched_readers.h"
 #include "common/stop_signal.h"
 #include "plant_service/freerun_clock.h"
 #include "plant_service/plant_config.h"
@@ -79,9 +80,9 @@ class LockstepDriver;
 
 class PlantRun {
  public:
-  PlantRun(dds::Participant& p, dds::LoopListener& listener, dds::StatusPublisher& status,
-           const contract::ReceivedScenario& rs, const PlantConfig& own,
-           const PlantNodeOptions& options)
+  PlantRun(dds::Participant& p, dds::MatchedReaders& matched, dds::LoopListener& listener,
+           dds::StatusPublisher& status, const contract::ReceivedScenario& rs,
+           const PlantConfig& own, const PlantNodeOptions& options)
       : listener_(listener),
         status_(status),
         received_(rs),
@@ -91,7 +92,7 @@ class PlantRun {
         freerun_(rs.freerun()),
         options_(options),
         n_(cfg_.joint_count()),
-        io_(p, n_, freerun_ ? period() : std::chrono::microseconds(0)),
+        io_(p, matched, n_, freerun_ ? period() : std::chrono::microseconds(0)),
         loop_(cfg_, own_, run_id_, freerun_,
               lockstep_clock(n_, options.soft_timeout, options.hard_timeout, own_)) {
     std::random_device rd;
@@ -309,6 +310,23 @@ class PlantRun {
         [] { return stop_requested(); }, std::chrono::seconds(2));
   }
 
+  // The joints whose state writer is not matched with a reader of its owner's participant, once
+  // that has been waited for (bounded): state 0 must reach the owner, and a volatile reader gets
+  // only what is written after the writer matched it. A count of matches (the first ready wait) is
+  // met by any reader of the partition, an outside one that joined first too (matched_readers.h).
+  std::uint32_t owners_unmatched() {
+    const auto unmatched = [&] {
+      std::uint32_t mask = 0;
+      for (int i = 0; i < n_; ++i) {
+        if (!io_.joint_writer_matched_with(i, loop_.owner(i))) mask |= 1u << i;
+      }
+      return mask;
+    };
+    dds::wait_until([&] { return unmatched() == 0; }, [] { return stop_requested(); },
+                    options_.ready_timeout);
+    return unmatched();
+  }
+
   // Lockstep: state k_ (just reached) out of bounds. Kept for the end of the run.
   bool diverged() {
     divergence_ = loop_.divergence(k_);
@@ -510,11 +528,14 @@ class LockstepDriver : public dds::LoopListener::Target {
 };
 
 int PlantRun::run() {
-  // Ready: every controller's command writer and state reader, and the supervisor, matched.
+  // Ready: every controller's command writer and state reader, and the supervisor, matched. The
+  // supervisor by name (its participant sent the scenario); the controllers are named once the
+  // supervisor has said who owns each joint (owners_unmatched).
   const bool matched = dds::wait_until(
       [&] {
         return io_.command_writers_matched() == n_ && io_.joint_readers_matched() == n_ &&
-               io_.state_readers_matched() >= cfg_.plant_state_readers;
+               io_.state_readers_matched() >= cfg_.plant_state_readers &&
+               io_.state_writer_matched_with(received_.writer);
       },
       [] { return stop_requested(); }, options_.ready_timeout);
   if (!matched) {
@@ -545,6 +566,12 @@ int PlantRun::run() {
     return fail("the run started without an owner for joint " + joints_of(all & ~owners_assigned_) +
                 " (the supervisor names each joint's command writer before the start)");
   }
+  if (const std::uint32_t unmatched = owners_unmatched(); unmatched != 0) {
+    if (stop_requested()) return fail("stopped before the run started");
+    return fail("joint " + joints_of(unmatched) + ": the state writer did not match its owner's " +
+                "reader within " + std::to_string(options_.ready_timeout.count() / 1000) +
+                " s (the owner's participant is not this plant's peer on its partition)");
+  }
   status_.publish(msg::PARTICIPANT_RUNNING, run_id_);
   const int rc = freerun_ ? loop_freerun() : LockstepDriver(*this, listener_).run();
   if (rc == kDivergedRun) return end_diverged();
@@ -560,7 +587,8 @@ int PlantRun::run() {
 }  // namespace
 
 int run_plant_node(const PlantNodeOptions& options) {
-  dds::LoopListener listener;  // outlives the participant's readers (loop_listener.h)
+  dds::LoopListener listener;   // outlives the participant's readers (loop_listener.h)
+  dds::MatchedReaders matched;  // and its writers (matched_readers.h)
   dds::Participant participant(options.domain, options.profile, "armloop-plant");
   dds::StatusPublisher status(participant, "plant");
   std::optional<contract::ReceivedScenario> received;
@@ -583,7 +611,7 @@ int run_plant_node(const PlantNodeOptions& options) {
                received->sample.run_id());
   int rc = 1;
   try {
-    PlantRun run(participant, listener, status, *received, own, options);
+    PlantRun run(participant, matched, listener, status, *received, own, options);
     rc = run.run();
   } catch (const std::exception& e) {  // DDS refusing an entity, a parameter out of range
     spdlog::error("plant: {}", e.what());

@@ -44,10 +44,7 @@ ReceivedScenario wait_for_scenario(dds::Participant& participant,
 }
 
 bool ReceivedScenario::from_supervisor(const WriterGuid& other) const {
-  for (std::size_t i = 0; i < 12; ++i) {
-    if (other[i] != writer[i]) return false;
-  }
-  return true;
+  return same_participant(other, writer);
 }
 
 }  // namespace armloop::contract

@@ -28,9 +28,13 @@ target_compile_definitions(supervisor_io PRIVATE
 # launcher (no DDS entity: file names, /proc and /dev/shm).
 armloop_library(supervisor_shm SOURCES shm_cleanup.cc HEADERS shm_cleanup.h)
 
+# Samples as text (armloop echo, top): pure.
+armloop_library(sample_text SOURCES sample_text.cc HEADERS sample_text.h
+                PUBLIC_DEPS armloop::dds_types PRIVATE_DEPS armloop::dds_runtime)
+
 armloop_executable(armloop
   SOURCES armloop_main.cc launcher.cc monitor.cc
-  DEPS supervisor_io supervisor_core supervisor_shm armloop::cli armloop::dds_runtime
+  DEPS supervisor_io supervisor_core supervisor_shm sample_text armloop::cli armloop::dds_runtime
        spdlog::spdlog)
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,14 +1,17 @@
-// armloop: the bench's launcher.
-//   armloop run SCENARIO [--mode lockstep|freerun|inprocess] [--out DIR] [--domain ID]
-//               [--profile NAME]                          run a scenario, write the run directory
-//   armloop compare RUN...                                 metrics of several runs side by side
-//   armloop diff RUN_A RUN_B                               identical records, or the first
-//                                                          difference, and both verdicts
-//   armloop sweep SPEC                                     a grid of in-process runs on all cores
-//   armloop recover RUN                                    the summary of a run whose supervisor
-//                                                          was killed (verdict interrupted)
+// armloop: the bench's launcher and tools (`armloop --help`, `armloop COMMAND --help`).
+//   armloop run SCENARIO [--mode lockstep|freerun|inprocess] [--out DIR]   run a scenario, write
+//               [--domain ID] [--profile NAME]                           its run directory
+//   armloop compare RUN... [--plot FILE]     metrics of several runs side by side
+//   armloop diff RUN_A RUN_B                 identical records, or the first difference, and
+//                                            both verdicts
+//   armloop sweep SPEC                       a grid of in-process runs on all cores
+//   armloop recover RUN                      the summary of a run whose supervisor was killed
+//                                            (verdict interrupted)
+//   armloop echo TOPIC [--joint J]           the samples of one topic of a running bench
+//   armloop top [--once]                     a live view of a running bench (reads only)
 // Exit codes of `run` (the run's verdict, docs/faults.md): 0 ok, 1 degraded, failed expectations,
-// failed or interrupted, 3 diverged, 2 bad flags or a bad scenario file (nothing was run).
+// failed or interrupted, 3 diverged, 2 bad flags or a bad scenario file (nothing was run); an
+// unknown command exits 2, naming it and the commands there are.
 #include <spdlog/spdlog.h>
 
 #include <unistd.h>

@@ -19,6 +19,7 @@
 #include "idl/armloopPubSubTypes.h"
 #include "supervisor/record_row.h"
 #include "supervisor/run_config.h"
+#include "supervisor/sample_text.h"
 
 namespace armloop::supervisor {
 
@@ -35,105 +36,6 @@ fdds::DataReaderQos watch_qos() {
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1000;
   return qos;
-}
-
-std::string hex(std::uint64_t id) {
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, id);
-  return buf;
-}
-
-template <std::size_t N>
-std::string array(const std::array<double, N>& a, int n) {
-  std::ostringstream out;
-  out << "[";
-  for (int i = 0; i < n; ++i) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%s%.6g", i ? " " : "", a[static_cast<std::size_t>(i)]);
-    out << buf;
-  }
-  return out.str() + "]";
-}
-
-std::string event_kind(msg::EventKind k) {
-  switch (k) {
-    case msg::EVENT_PAYLOAD_MASS:
-      return "payload";
-    case msg::EVENT_RUN_START:
-      return "run_start";
-    case msg::EVENT_RUN_STOP:
-      return "run_stop";
-    case msg::EVENT_FAULT:
-      return "fault";
-    case msg::EVENT_JOINT_OWNER:
-      return "joint_owner";
-    case msg::EVENT_NONE:
-      break;
-  }
-  return "none";
-}
-
-std::string format(const msg::PlantState& s) {
-  char head[160];
-  std::snprintf(head, sizeof head, "run %s step %u t %.3f payload %.3g hold 0x%x ",
-                hex(s.run_id()).c_str(), s.step(), s.time(), s.payload_mass(), s.safe_hold_mask());
-  const int n = s.joint_count();
-  return head + std::string("q ") + array(s.q(), n) + " qdot " + array(s.qdot(), n) + " q_true " +
-         array(s.q_true(), n) + " torque_prev " + array(s.torque_prev(), n);
-}
-std::string format(const msg::JointState& s) {
-  char b[160];
-  std::snprintf(b, sizeof b, "joint %u run %s step %u q %.9g qdot %.9g", s.joint(),
-                hex(s.run_id()).c_str(), s.step(), s.q(), s.qdot());
-  return b;
-}
-std::string format(const msg::JointCommand& c) {
-  const msg::StepDiagnostics& d = c.diagnostics();
-  char b[400];
-  std::snprintf(b, sizeof b,
-                "joint %u run %s step %u torque %.9g controller %s | q_hat_next %.9g e_m %.3g "
-                "e_u %.3g K (%.6g, %.6g, %.6g) adapt %d sens %.3g guards %" PRIu64,
-                c.joint(), hex(c.run_id()).c_str(), c.step(), c.torque(),
-                hex(c.controller_run_id()).c_str(), d.q_hat_next(), d.model_error(),
-                d.command_error(), d.k1(), d.k2(), d.k3(), d.adaptation_active() ? 1 : 0,
-                d.model_sensitivity(), d.guard_events());
-  return b;
-}
-std::string format(const msg::ParticipantStatus& s) {
-  char b[480];
-  std::snprintf(b, sizeof b, "%s run %s %s host %s pid %u startup %.3f s step %u %s",
-                s.participant().c_str(), hex(s.run_id()).c_str(),
-                dds::state_name(s.state()).c_str(), s.host().c_str(), s.pid(), s.startup_s(),
-                s.step(), s.message().c_str());
-  return b;
-}
-std::string format(const msg::ScenarioEvent& e) {
-  char b[200];
-  std::snprintf(b, sizeof b, "event %" PRIu64 " run %s %s at step %u value %.6g joint %u",
-                e.event_id(), hex(e.run_id()).c_str(), event_kind(e.kind()).c_str(),
-                e.effective_step(), e.value(), e.joint());
-  if (e.kind() == msg::EVENT_JOINT_OWNER)
-    return b + std::string(" writer ") + guid_text(e.writer());
-  return b;
-}
-std::string format(const msg::LoopStatistics& s) {
-  char b[400];
-  std::snprintf(b, sizeof b,
-                "%s run %s steps %u window %.3f s period %.1f +- %.1f us (max %.0f) latency p50 "
-                "%.0f p99 %.0f max %.0f us missed %u soft %u",
-                s.participant().c_str(), hex(s.run_id()).c_str(), s.steps(), s.window_s(),
-                s.period_mean_us(), s.period_stddev_us(), s.period_max_us(), s.latency_p50_us(),
-                s.latency_p99_us(), s.latency_max_us(), s.missed_deadlines(), s.soft_timeouts());
-  return b;
-}
-std::string format(const msg::RunScenario& s) {
-  return "run " + hex(s.run_id()) + " mode " + s.mode() + " from " + s.source_path() + " (" +
-         std::to_string(s.scenario_text().size()) + " bytes of scenario, " +
-         std::to_string(s.weights_text().size()) + " checkpoints)";
-}
-std::string format(const msg::JointCheckpoint& c) {
-  return "joint " + std::to_string(c.joint()) + " run " + hex(c.run_id()) + " step " +
-         std::to_string(c.step()) + " (" + std::to_string(c.checkpoint_text().size()) + " bytes)";
 }
 
 template <class T>
@@ -160,7 +62,7 @@ int echo(dds::Participant& p, const char* topic, const fdds::DataReaderQos& qos,
     reader->wait_for_unread_message({0, 100000000});
     while (dds::take_valid(reader, sample)) {
       if (o.joint != 0 && joint_of(sample) != o.joint) continue;
-      std::printf("%s\n", format(sample).c_str());
+      std::printf("%s\n", sample_text(sample).c_str());
       if (o.count > 0 && ++printed >= o.count) {
         std::fflush(stdout);
         return 0;
@@ -324,7 +226,7 @@ void take_samples(const TopReaders& r, TopView& v) {
 void render_header(const TopView& v, int domain, std::ostringstream& out) {
   out << "armloop top — domain " << domain;
   if (v.scenario) {
-    out << " — run " << hex(v.scenario->run_id()) << " (" << (v.cfg ? v.cfg->name : "?") << ", "
+    out << " — run " << hex_id(v.scenario->run_id()) << " (" << (v.cfg ? v.cfg->name : "?") << ", "
         << v.scenario->mode() << ", " << (v.cfg ? std::to_string(v.cfg->joint_count()) : "?")
         << " joints)";
   } else {

@@ -34,6 +34,8 @@ armloop_test(dds_types_test SOURCES idl/dds_types_test.cc DEPS armloop::dds_type
 armloop_test(proto_types_test SOURCES idl/proto_types_test.cc DEPS armloop::proto_types
              LABELS unit)
 armloop_test(cli_test SOURCES common/cli_test.cc DEPS armloop::cli LABELS unit)
+armloop_test(matched_readers_test SOURCES common/matched_readers_test.cc DEPS armloop::dds_runtime
+             LABELS unit)
 armloop_test(dds_topics_test SOURCES common/dds_topics_test.cc DEPS armloop::dds_runtime
              LABELS unit)
 armloop_test(command_gate_test SOURCES plant_service/command_gate_test.cc
@@ -144,6 +146,8 @@ set_tests_properties(table_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
 
 # summary.json's schema (idl/summary.proto): the typed summary, and every key a script or test
 # script reads from a summary.json is a key path of the schema.
+armloop_test(sample_text_test SOURCES supervisor/sample_text_test.cc DEPS armloop::sample_text
+             LABELS unit)
 armloop_test(run_summary_test SOURCES supervisor/run_summary_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 add_executable(summary_key_paths supervisor/summary_key_paths_main.cc)
@@ -245,6 +249,8 @@ add_executable(outside_participant outside/outside_participant.cc)
 target_link_libraries(outside_participant PRIVATE armloop::dds_types)
 armloop_warnings(outside_participant)
 add_test(NAME distributed_outside_first COMMAND ${distributed_test} outside_first 79)
+add_test(NAME distributed_impostor_plant COMMAND ${distributed_test} impostor_plant 120)
+set_tests_properties(distributed_impostor_plant PROPERTIES LABELS "distributed" TIMEOUT 180)
 set_tests_properties(distributed_outside_first PROPERTIES LABELS "distributed;faults" TIMEOUT 180
                      RUN_SERIAL TRUE)
 set_tests_properties(distributed_adversarial PROPERTIES LABELS "distributed;faults" TIMEOUT 240

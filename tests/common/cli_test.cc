@@ -39,6 +39,36 @@ TEST(CliTest, BadFlagsExitTwo) {
   EXPECT_EQ(parse_args({"--joint", "1", "--nope"}), kExitUsage);
   EXPECT_EQ(parse_args({"--joint", "1", "--log-level", "loud"}), kExitUsage);
 }
+// An app with subcommands, as armloop's: what parse() says of `armloop bogus`.
+std::optional<std::string> unknown_of(std::vector<std::string> args) {
+  CLI::App app{"test", "armloop"};
+  std::string level = "warn";
+  add_common_flags(app, "9.9.9", level);
+  app.require_subcommand(1);
+  app.add_subcommand("run", "");
+  app.add_subcommand("compare", "");
+  std::vector<char*> argv;
+  std::string name = "armloop";
+  argv.push_back(name.data());
+  for (auto& a : args) argv.push_back(a.data());
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::ParseError&) {
+    return unknown_command(app);
+  }
+  return std::string("parsed");
+}
+
+TEST(CliTest, AnUnknownCommandIsNamedWithTheCommandsThereAre) {
+  EXPECT_EQ(unknown_of({"bogus"}), "unknown command 'bogus' (commands: run, compare)");
+  EXPECT_EQ(unknown_of({"--log-level", "info", "bogus"}),
+            "unknown command 'bogus' (commands: run, compare)");
+  // No word at all, or a bad flag: CLI11's own message stands.
+  EXPECT_EQ(unknown_of({}), std::nullopt);
+  EXPECT_EQ(unknown_of({"--nope"}), std::nullopt);
+  EXPECT_EQ(unknown_of({"run"}), "parsed");
+}
+
 TEST(CliTest, TimeoutFlagsSetTheDurationInTheirUnitAndShowTheDefault) {
   std::chrono::milliseconds ready{30000}, soft{100};
   CLI::App app{"test", "armloop-test"};

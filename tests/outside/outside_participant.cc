@@ -7,7 +7,12 @@
 // end a JSON line {"guid": ..., "states": N, "commands": N}, so a test can check what the bench
 // said about it without trusting armloop's own naming.
 //
-//   outside_participant --domain D --joint J --duration-s S [--torque T]
+// With --as plant-impostor it plays the plant's part of one joint's partition instead, and does
+// nothing with it: a JointState writer that writes no state and a JointCommand reader that only
+// counts. A controller that counted its matches ("a state writer, two command readers") said
+// READY beside it with no plant up; one that names the plant's participant does not.
+//
+//   outside_participant --domain D --joint J --duration-s S [--torque T] [--as plant-impostor]
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -39,6 +44,7 @@ struct Options {
   int joint = 1;
   double duration_s = 10;
   double torque = 5.0;
+  bool impostor = false;  // --as plant-impostor
 };
 
 Options parse(int argc, char** argv) {
@@ -54,6 +60,12 @@ Options parse(int argc, char** argv) {
       o.duration_s = std::atof(v);
     } else if (flag == "--torque") {
       o.torque = std::atof(v);
+    } else if (flag == "--as") {
+      if (std::string(v) != "plant-impostor") {
+        std::fprintf(stderr, "outside_participant: --as takes plant-impostor, not %s\n", v);
+        std::exit(2);
+      }
+      o.impostor = true;
     } else {
       std::fprintf(stderr, "outside_participant: unknown flag %s\n", flag.c_str());
       std::exit(2);
@@ -99,6 +111,22 @@ class Answerer : public fdds::DataReaderListener {
   double torque_;
 };
 
+// Counts the commands it reads (the impostor's reader).
+class Counter : public fdds::DataReaderListener {
+ public:
+  void on_data_available(fdds::DataReader* reader) override {
+    armloop::msg::JointCommand c;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&c, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) ++commands;
+    }
+  }
+  std::atomic<unsigned long> commands{0};
+
+ private:
+  using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -122,6 +150,21 @@ int main(int argc, char** argv) {
   sub_qos.partition().push_back(partition.c_str());
   fdds::Publisher* pub = p->create_publisher(pub_qos);
   fdds::Subscriber* sub = p->create_subscriber(sub_qos);
+  if (o.impostor) {
+    fdds::DataWriter* state_writer =
+        pub->create_datawriter(state_topic, fdds::DATAWRITER_QOS_DEFAULT);
+    Counter counter;
+    fdds::DataReader* command_reader =
+        sub->create_datareader(command_topic, fdds::DATAREADER_QOS_DEFAULT, &counter);
+    if (state_writer == nullptr || command_reader == nullptr) return 1;
+    std::cout << "outside_participant: plant impostor on " << partition << std::endl;
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.duration_s));
+    command_reader->set_listener(nullptr);
+    std::cout << "{\"commands\": " << counter.commands.load() << "}" << std::endl;
+    p->delete_contained_entities();
+    factory->delete_participant(p);
+    return 0;
+  }
   fdds::DataWriterQos wq = fdds::DATAWRITER_QOS_DEFAULT;
   wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;

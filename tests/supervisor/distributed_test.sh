@@ -21,6 +21,11 @@
 #                                answers joint 1's states first: it never owns the joint (the
 #                                record is the in-process one), the verdict is degraded and names
 #                                its writer's GUID with the count of its commands
+#   impostor_plant DOMAIN        an outside participant (tests/outside --as plant-impostor) with a
+#                                JointState writer and a command reader on joint 1's partition,
+#                                and no plant: controller 1 does not say READY (it waits for the
+#                                plant's participant, not for a count of matches); with the plant
+#                                started the run completes, its record the in-process one
 #   adversarial DOMAIN           10^4 bad commands from a separate participant during a lockstep
 #                                run: 0 applied (the record is the in-process one), 0 crashes,
 #                                each counted under its reason
@@ -294,6 +299,39 @@ PY
       || fail "the plant refused $refused commands, the supervisor saw $n from the outsider"
     log "outside participant $guid answered first: $n commands, none applied (record identical), verdict names it"
     ;;
+  impostor_plant)
+    domain=$1
+    outside="$build/tests/outside_participant"
+    scenario="$scen/payload.textproto"
+    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$outside" --domain "$domain" --joint 1 --as plant-impostor --duration-s 60 > "$tmp/outside.out" 2>&1 &
+    outside_pid=$!
+    started+=("$outside_pid")
+    wait_for_file_line "$tmp/outside.out" "plant impostor on joint-1" 10 || fail "the impostor did not start"
+    common=(--domain "$domain" --ready-timeout-s 60)
+    "$supervisor" "$scenario" --mode lockstep --out "$tmp/run" --no-figures "${common[@]}" \
+      > "$tmp/sup.out" 2>&1 &
+    sup=$!
+    started+=("$sup")
+    for j in 1 2; do
+      "$controller" --joint "$j" "${common[@]}" --log-level debug > "$tmp/c$j.out" 2>&1 &
+      started+=($!)
+    done
+    # Controller 1 has the scenario and sees a JointState writer and two command readers (the
+    # supervisor's and the impostor's), which is what its count asked for: 5 s without READY.
+    wait_for_file_line "$tmp/c1.out" "scenario after" 20 || fail "controller 1 got no scenario"
+    sleep 5
+    if grep -q "controller-1: ready" "$tmp/c1.out"; then
+      fail "controller 1 said READY with no plant up: $(grep "controller-1: ready" "$tmp/c1.out")"
+    fi
+    "$plant" "${common[@]}" > "$tmp/plant.out" 2>&1 &
+    started+=($!)
+    rc=0
+    wait "$sup" || rc=$?
+    [[ $rc -eq 0 ]] || fail "the run beside the impostor: exit $rc: $(tail -3 "$tmp/sup.out")"
+    same_record "$tmp/ref" "$tmp/run"
+    log "beside a plant impostor controller 1 said no READY in 5 s; with the plant up it $(grep -o 'matched after [0-9.]* s' "$tmp/c1.out" | head -1) (from its start), and the run completed, record identical"
+    ;;
   cli)
     expect_exit() {  # expect_exit CODE PATTERN CMD...: exit code, and PATTERN in its output
       local code=$1 pattern=$2
@@ -319,6 +357,9 @@ PY
     expect_exit 2 "bad.textproto:2" "$armloop" run "$tmp/bad.textproto"
     expect_exit 2 "unknown profile" "$armloop" run "$scen/payload.textproto" --profile nope
     expect_exit 2 "domain" "$armloop" run "$scen/payload.textproto" --domain 999
+    # An unknown command is named, with the commands there are (issue 21).
+    expect_exit 2 "unknown command 'bogus' (commands: run, compare, diff, sweep, recover, echo, top)" \
+      "$armloop" bogus
     log "help, version and bad input of armloop-plant, armloop-controller, armloop-supervisor, armloop run"
     ;;
   *)

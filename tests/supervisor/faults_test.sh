@@ -203,8 +203,11 @@ PY
     domain=$1
     # UDP: see kill_freerun (over shared memory the restarted controller once never found the
     # others within the run).
-    # 20 s (10^4 steps, a few seconds of lockstep): time for the restarted controller to rejoin.
-    sed -e 's/^duration_s: .*/duration_s: 20/' "$scen/fault-kill-restart.textproto" > "$tmp/kl.textproto"
+    # 40 s (2·10^4 steps, a few seconds of lockstep): time for the restarted controller to rejoin.
+    # It claims its joint 0.1 s or 1 s after its start (its discovery; 6 of 11 runs took ~1 s),
+    # and with joint 1 lost the plant waits for joint 2 only: 6400 steps/s, so 10^4 steps (20 s)
+    # ended 1.6 s after the start, once before the claim (1.2 s after the restart).
+    sed -e 's/^duration_s: .*/duration_s: 40/' "$scen/fault-kill-restart.textproto" > "$tmp/kl.textproto"
     "$armloop" run --mode lockstep --profile udp --domain "$domain" "$tmp/kl.textproto" \
       --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 || fail "run failed"
     grep -q "resumed from the checkpoint of step" "$tmp/run.out" || fail "controller 1 did not resume"

@@ -35,6 +35,15 @@ fail() {
   exit 1
 }
 log() { echo "$suite[$case_name]: $*"; }
+# wait_for_file_line FILE PATTERN SECONDS: until FILE has a line matching PATTERN (bounded poll).
+wait_for_file_line() {
+  local _
+  for _ in $(seq 1 $(($3 * 10))); do
+    grep -q -- "$2" "$1" 2> /dev/null && return 0
+    sleep 0.1
+  done
+  return 1
+}
 
 # brief_losses_only SUMMARY_JSON RC: the exit code a run with processes is judged by where what it
 # tests is not the loop's timing. 4 processes on 2 cores: now and then a controller misses 3
