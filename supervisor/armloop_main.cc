@@ -120,7 +120,7 @@ int compare_command(const std::vector<std::string>& runs, const std::string& plo
     std::cerr << "armloop compare: " << e.what() << "\n";
     return cli::kExitUsage;
   }
-  std::fputs(supervisor::comparison_table(summaries).c_str(), stdout);
+  std::fputs(supervisor::comparison_table(summaries, runs).c_str(), stdout);
   if (!plot.empty()) {
     const std::string script = supervisor::script_path("compare_runs.py");
     std::string cmd = supervisor::python() + " '" + script + "' '" + plot + "'";

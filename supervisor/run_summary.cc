@@ -7,6 +7,7 @@
 #include <google/protobuf/util/type_resolver.h>
 #include <google/protobuf/util/type_resolver_util.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -249,11 +250,10 @@ std::string cell(const pb::Message& m, const FieldDescriptor* f) {
 }
 
 // printf's "%-Ns" and " %Ns".
+std::string or_dash(const std::string& s) { return s.empty() ? "-" : s; }
+
 std::string left(const std::string& s, std::size_t width) {
   return s.size() >= width ? s : s + std::string(width - s.size(), ' ');
-}
-std::string column(const std::string& s) {
-  return " " + (s.size() >= 22 ? s : std::string(22 - s.size(), ' ') + s);
 }
 
 }  // namespace
@@ -500,36 +500,54 @@ std::vector<std::string> summary_key_paths() {
   return out;
 }
 
-std::string comparison_table(const std::vector<summary::RunSummary>& runs) {
-  std::string out = left("metric", 32);
-  for (const auto& s : runs) out += column((s.scenario() + ":" + s.controller()).substr(0, 22));
-  out += "\n";
-  if (runs.empty()) return out;
-  out += left("verdict", 32);
-  for (const auto& s : runs) {
-    out += column(s.verdict().status().empty() ? "-" : s.verdict().status());
-  }
-  out += "\n";
+std::string comparison_table(const std::vector<summary::RunSummary>& runs,
+                             const std::vector<std::string>& labels) {
+  // Rows of cells first, then every column as wide as its widest cell: no name is cut (issue 21:
+  // three runs of one scenario read "payload:neuro_pid/pape" three times).
+  std::vector<std::vector<std::string>> rows;
+  const auto add = [&](const std::string& name, auto&& cell_of) {
+    std::vector<std::string> row{name};
+    for (std::size_t r = 0; r < runs.size(); ++r) row.push_back(cell_of(r));
+    rows.push_back(std::move(row));
+  };
+  add("run", [&](std::size_t r) {
+    return r < labels.size() ? labels[r] : "run " + std::to_string(r + 1);
+  });
+  add("mode", [&](std::size_t r) { return or_dash(runs[r].mode()); });
+  add("scenario", [&](std::size_t r) { return or_dash(runs[r].scenario()); });
+  add("controller", [&](std::size_t r) { return or_dash(runs[r].controller()); });
+  add("verdict", [&](std::size_t r) { return or_dash(runs[r].verdict().status()); });
   const pb::Descriptor* joint = summary::JointSummary::descriptor();
-  for (int j = 0; j < runs[0].joints_size(); ++j) {
+  const int joints = runs.empty() ? 0 : runs[0].joints_size();
+  for (int j = 0; j < joints; ++j) {
     for (const int number : kComparedJointFields) {
       const FieldDescriptor* f = joint->FindFieldByNumber(number);
-      out += left("joint " + std::to_string(j + 1) + " " + f->name(), 32);
-      for (const auto& s : runs) out += column(j < s.joints_size() ? cell(s.joints(j), f) : "-");
-      out += "\n";
+      add("joint " + std::to_string(j + 1) + " " + f->name(), [&](std::size_t r) {
+        return j < runs[r].joints_size() ? cell(runs[r].joints(j), f) : "-";
+      });
     }
   }
   const FieldDescriptor* settle = summary::EventSummary::descriptor()->FindFieldByNumber(
       summary::EventSummary::kSettleTimeSFieldNumber);
   for (int e = 0;; ++e) {
-    std::string row = left("event " + std::to_string(e + 1) + " " + settle->name(), 32);
     bool any = false;
-    for (const auto& s : runs) {
-      any = any || e < s.events_size();
-      row += column(e < s.events_size() ? cell(s.events(e), settle) : "-");
-    }
+    for (const auto& s : runs) any = any || e < s.events_size();
     if (!any) break;
-    out += row + "\n";
+    add("event " + std::to_string(e + 1) + " " + settle->name(), [&](std::size_t r) {
+      return e < runs[r].events_size() ? cell(runs[r].events(e), settle) : "-";
+    });
+  }
+  std::vector<std::size_t> width(runs.size() + 1, 0);
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  std::string out;
+  for (const auto& row : rows) {
+    std::string line = left(row[0], width[0]);
+    for (std::size_t c = 1; c < row.size(); ++c) {
+      line += "  " + std::string(width[c] - row[c].size(), ' ') + row[c];
+    }
+    out += line + "\n";
   }
   return out;
 }

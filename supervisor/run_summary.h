@@ -58,8 +58,11 @@ summary::RunSummary read_run_summary(const std::string& run_dir);
 // tests/supervisor/summary_keys_test.py checks the scripts' keys against.
 std::vector<std::string> summary_key_paths();
 
-// `armloop compare`'s table: per joint its metrics, per scenario event its settle time; one column
-// per run ("-" where a run lacks the joint or event, or the value is null or not finite).
-std::string comparison_table(const std::vector<summary::RunSummary>& runs);
+// `armloop compare`'s table: each run named by `labels` (its run directory as given; "run N" when
+// none), its mode, scenario, controller and verdict; per joint its metrics, per scenario event its
+// settle time. One column per run, as wide as its widest cell ("-" where a run lacks the joint or
+// event, or the value is null or not finite).
+std::string comparison_table(const std::vector<summary::RunSummary>& runs,
+                             const std::vector<std::string>& labels = {});
 
 }  // namespace armloop::supervisor

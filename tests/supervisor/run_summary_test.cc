@@ -480,33 +480,38 @@ TEST(RunSummary, ComparisonTableOfTwoRuns) {
   b.metrics.joints[0].rms_error = std::nan("");
   b.metrics.events.resize(1);
   b.verdict.status = VerdictStatus::kDiverged;
-  const std::string table = comparison_table({a.summary(), b.summary()});
-  // As `armloop compare` printed it from the Struct (checked against the reference build).
+  const std::string table =
+      comparison_table({a.summary(), b.summary()}, {"runs/known", "runs/known-longer-name"});
+  // Every name in full (issue 21: they were cut at 22 characters), each column as wide as its
+  // widest cell, the metric names too.
   const std::string expected =
-      "metric                                           known: a-scenario-name-longer\n"
-      "verdict                                              ok               diverged\n"
-      "joint 1 rms_error                             7.463e-04                      -\n"
-      "joint 1 max_abs_error_after_transient              1.250e-01              1.250e-01\n"
-      "joint 1 final_abs_error                       1.000e-05              1.000e-05\n"
-      "joint 1 max_abs_torque                        1.235e+02              1.235e+02\n"
-      "joint 1 torque_total_variation                2.448e+02              2.448e+02\n"
-      "joint 1 adaptation_active_fraction              5.000e-01              5.000e-01\n"
-      "joint 1 gain_max_rel_change                   1.500e-08              1.500e-08\n"
-      "joint 1 model_rms_error                       1.250e+00              1.250e+00\n"
-      "joint 1 persistence_rms_error                 2.000e-06              2.000e-06\n"
-      "joint 1 jacobian_sign_agreement               7.500e-01              7.500e-01\n"
-      "joint 2 rms_error                             5.000e-01                      -\n"
-      "joint 2 max_abs_error_after_transient              1.250e-01                      -\n"
-      "joint 2 final_abs_error                       1.000e-05                      -\n"
-      "joint 2 max_abs_torque                        1.235e+02                      -\n"
-      "joint 2 torque_total_variation                2.448e+02                      -\n"
-      "joint 2 adaptation_active_fraction              5.000e-01                      -\n"
-      "joint 2 gain_max_rel_change                   1.500e-08                      -\n"
-      "joint 2 model_rms_error                               -                      -\n"
-      "joint 2 persistence_rms_error                 2.000e-06                      -\n"
-      "joint 2 jacobian_sign_agreement                       -                      -\n"
-      "event 1 settle_time_s                         2.500e-01              2.500e-01\n"
-      "event 2 settle_time_s                                 -                      -\n";
+      "run                                    runs/known                  runs/known-longer-name\n"
+      "mode                                    inprocess                               inprocess\n"
+      "scenario                                    known  a-scenario-name-longer-than-the-column\n"
+      "controller                                      -                                       -\n"
+      "verdict                                        ok                                diverged\n"
+      "joint 1 rms_error                       7.463e-04                                       -\n"
+      "joint 1 max_abs_error_after_transient   1.250e-01                               1.250e-01\n"
+      "joint 1 final_abs_error                 1.000e-05                               1.000e-05\n"
+      "joint 1 max_abs_torque                  1.235e+02                               1.235e+02\n"
+      "joint 1 torque_total_variation          2.448e+02                               2.448e+02\n"
+      "joint 1 adaptation_active_fraction      5.000e-01                               5.000e-01\n"
+      "joint 1 gain_max_rel_change             1.500e-08                               1.500e-08\n"
+      "joint 1 model_rms_error                 1.250e+00                               1.250e+00\n"
+      "joint 1 persistence_rms_error           2.000e-06                               2.000e-06\n"
+      "joint 1 jacobian_sign_agreement         7.500e-01                               7.500e-01\n"
+      "joint 2 rms_error                       5.000e-01                                       -\n"
+      "joint 2 max_abs_error_after_transient   1.250e-01                                       -\n"
+      "joint 2 final_abs_error                 1.000e-05                                       -\n"
+      "joint 2 max_abs_torque                  1.235e+02                                       -\n"
+      "joint 2 torque_total_variation          2.448e+02                                       -\n"
+      "joint 2 adaptation_active_fraction      5.000e-01                                       -\n"
+      "joint 2 gain_max_rel_change             1.500e-08                                       -\n"
+      "joint 2 model_rms_error                         -                                       -\n"
+      "joint 2 persistence_rms_error           2.000e-06                                       -\n"
+      "joint 2 jacobian_sign_agreement                 -                                       -\n"
+      "event 1 settle_time_s                   2.500e-01                               2.500e-01\n"
+      "event 2 settle_time_s                           -                                       -\n";
   EXPECT_EQ(table, expected);
 }
 
