@@ -70,12 +70,14 @@ msg::LoopStatistics LoopStatisticsAccumulator::sample(bool whole_run) {
   s.jitter_p99_us(percentile(jitter_us_, jfrom, 0.99, scratch_));
   s.jitter_p999_us(percentile(jitter_us_, jfrom, 0.999, scratch_));
   s.jitter_max_us(percentile(jitter_us_, jfrom, 1.0, scratch_));
-  s.missed_deadlines(missed_deadlines_);
-  s.soft_timeouts(soft_timeouts_);
+  s.missed_deadlines(whole_run ? missed_deadlines_ : window_missed_deadlines_);
+  s.soft_timeouts(whole_run ? soft_timeouts_ : window_soft_timeouts_);
   s.max_command_age(static_cast<std::uint32_t>(max_command_age_));
   if (!whole_run) {
     window_period_ = Moments{};
     window_steps_ = 0;
+    window_missed_deadlines_ = 0;
+    window_soft_timeouts_ = 0;
     window_first_latency_ = latencies_us_.size();
     window_first_jitter_ = jitter_us_.size();
     window_start_ = Clock::now();

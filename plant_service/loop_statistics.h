@@ -23,14 +23,22 @@ class LoopStatisticsAccumulator {
 
   void add_step(Clock::time_point t);
   void add_latency(double us);
-  void add_soft_timeout() { ++soft_timeouts_; }
-  void add_missed_deadline() { ++missed_deadlines_; }
+  void add_soft_timeout() {
+    ++soft_timeouts_;
+    ++window_soft_timeouts_;
+  }
+  void add_missed_deadline() {
+    ++missed_deadlines_;
+    ++window_missed_deadlines_;
+  }
   void add_command_age(std::uint64_t steps) {
     max_command_age_ = std::max(max_command_age_, steps);
   }
 
   bool window_due() const { return Clock::now() - window_start_ >= std::chrono::seconds(1); }
-  // The window's (or the whole run's) statistics; a window sample starts the next window.
+  // The window's (or the whole run's) statistics; a window sample starts the next window. Counts
+  // of missed deadlines and soft timeouts are the window's too (armloop top showed the run's
+  // under "last second": 617 after 583, 595, 616); max_command_age is the run's so far.
   msg::LoopStatistics sample(bool whole_run);
 
  private:
@@ -50,7 +58,8 @@ class LoopStatisticsAccumulator {
   Moments run_period_, window_period_;
   Clock::time_point last_step_{}, window_start_ = Clock::now(), run_start_ = Clock::now();
   std::uint64_t window_steps_ = 0, run_steps_ = 0;
-  std::uint32_t soft_timeouts_ = 0, missed_deadlines_ = 0;
+  std::uint32_t soft_timeouts_ = 0, missed_deadlines_ = 0;  // the whole run's
+  std::uint32_t window_soft_timeouts_ = 0, window_missed_deadlines_ = 0;
   std::uint64_t max_command_age_ = 0;
 };
 

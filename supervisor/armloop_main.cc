@@ -273,7 +273,8 @@ int main(int argc, char** argv) {
   echo->add_option("--duration-s", mon.duration_s, "Stop after this long")
       ->check(CLI::PositiveNumber);
   auto* top = app.add_subcommand("top", "Live view of a running bench (reads only)");
-  top->add_flag("--once", mon.once, "Print one snapshot and exit");
+  top->add_flag("--once", mon.once,
+                "Print one snapshot and exit (exit 1, saying so, when no bench is on the domain)");
   top->add_option("--duration-s", mon.duration_s, "--once: observe this long (default 1.5 s)")
       ->check(CLI::PositiveNumber);
   for (auto* sub : {echo, top}) cli::add_dds_flags(*sub, mon.domain, mon.profile);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <map>
 #include <optional>
@@ -232,7 +233,40 @@ void render_header(const TopView& v, int domain, std::ostringstream& out) {
   } else {
     out << " — no scenario published";
   }
-  out << "\n\n";
+  out << "\n";
+  // Progress: the plant's newest state (the run's step and simulated time).
+  const auto it = v.topics.find(dds::kPlantStateTopic);
+  if (v.cfg && it != v.topics.end() && !it->second.last_step.empty()) {
+    const std::uint64_t k = it->second.last_step.begin()->second;
+    const std::uint64_t n = v.cfg->steps;
+    char line[160];
+    std::snprintf(line, sizeof line, "step %llu/%llu (%.0f %%), t = %.2f of %.2f s\n",
+                  static_cast<unsigned long long>(k), static_cast<unsigned long long>(n),
+                  n > 0 ? 100.0 * static_cast<double>(k) / static_cast<double>(n) : 0.0,
+                  static_cast<double>(k) * v.cfg->dt(), static_cast<double>(n) * v.cfg->dt());
+    out << line;
+  }
+  out << "\n";
+}
+
+// A participant's step while it runs: the plant's newest state, a controller's newest command
+// (its status carries a step only when it ends).
+std::uint64_t live_step(const TopView& v, const std::string& name,
+                        const msg::ParticipantStatus& s) {
+  const auto newest = [&](const char* topic, int joint) -> std::optional<std::uint64_t> {
+    const auto t = v.topics.find(topic);
+    if (t == v.topics.end()) return std::nullopt;
+    const auto j = t->second.last_step.find(joint);
+    if (j == t->second.last_step.end()) return std::nullopt;
+    return j->second;
+  };
+  if (s.state() != msg::PARTICIPANT_RUNNING) return s.step();
+  std::optional<std::uint64_t> k;
+  if (name == "plant") k = newest(dds::kPlantStateTopic, 0);
+  const std::string prefix = "controller-";
+  if (name.rfind(prefix, 0) == 0)
+    k = newest(dds::kCommandTopic, std::atoi(name.c_str() + prefix.size()));
+  return k.value_or(s.step());
 }
 
 void render_participants(const TopView& v, std::ostringstream& out) {
@@ -241,9 +275,10 @@ void render_participants(const TopView& v, std::ostringstream& out) {
                 "pid", "state", "step", "startup", "message");
   out << line;
   for (const auto& [name, s] : v.peers) {
-    std::snprintf(line, sizeof line, "%-14s %-12s %8u %-9s %8u %7.2f s  %s\n", name.c_str(),
-                  s.host().c_str(), s.pid(), dds::state_name(s.state()).c_str(), s.step(),
-                  s.startup_s(), s.message().c_str());
+    std::snprintf(line, sizeof line, "%-14s %-12s %8u %-9s %8llu %7.2f s  %s\n", name.c_str(),
+                  s.host().c_str(), s.pid(), dds::state_name(s.state()).c_str(),
+                  static_cast<unsigned long long>(live_step(v, name, s)), s.startup_s(),
+                  s.message().c_str());
     out << line;
   }
   out << "\n";
@@ -266,11 +301,13 @@ void render_topics(const TopView& v, double elapsed, std::ostringstream& out) {
   }
   if (v.stats) {
     const msg::LoopStatistics& s = *v.stats;
+    // Two lines of under 80 columns (one wrapped at 140).
     std::snprintf(line, sizeof line,
-                  "\nloop (plant, last second): latency p50 %.0f us  p99 %.0f us  max %.0f us; "
-                  "period %.1f +- %.1f us (max %.0f); missed deadlines %u; soft timeouts %u\n",
-                  s.latency_p50_us(), s.latency_p99_us(), s.latency_max_us(), s.period_mean_us(),
-                  s.period_stddev_us(), s.period_max_us(), s.missed_deadlines(), s.soft_timeouts());
+                  "\nloop (plant, last %.1f s): latency p50 %.0f us  p99 %.0f us  max %.0f us\n"
+                  "  period %.1f +- %.1f us (max %.0f); missed deadlines %u; soft timeouts %u\n",
+                  s.window_s(), s.latency_p50_us(), s.latency_p99_us(), s.latency_max_us(),
+                  s.period_mean_us(), s.period_stddev_us(), s.period_max_us(), s.missed_deadlines(),
+                  s.soft_timeouts());
     out << line;
   }
   out << "\n";
@@ -315,9 +352,19 @@ int top_command(const MonitorOptions& o) {
   const double frame_s = o.once ? (o.duration_s > 0 ? o.duration_s : 1.5) : 1.0;
 
   if (o.once) {
-    // A snapshot measures rates: start once the plant's state stream is matched (bounded).
-    dds::wait_until([&] { return dds::subscription_matches(readers.state) > 0; },
-                    [] { return stop_requested(); }, std::chrono::seconds(3));
+    // A snapshot measures rates: start once the plant's state stream is matched (bounded). No
+    // bench at all (no scenario, no status, no state within the bound) is said, exit 1: empty
+    // tables read as a bench with nothing in it.
+    const bool matched =
+        dds::wait_until([&] { return dds::subscription_matches(readers.state) > 0; },
+                        [] { return stop_requested(); }, std::chrono::seconds(3));
+    take_samples(readers, view);
+    if (!matched && !view.scenario && view.peers.empty()) {
+      std::fprintf(stderr,
+                   "armloop top: no armloop bench on domain %d (nothing published in 3 s)\n",
+                   o.domain);
+      return 1;
+    }
   }
   while (!stop_requested()) {
     const auto frame_start = Clock::now();

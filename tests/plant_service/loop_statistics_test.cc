@@ -37,17 +37,23 @@ TEST(LoopStatisticsTest, WindowsRestartWhileTheRunKeepsEverything) {
   LoopStatisticsAccumulator acc(10, 1);
   acc.add_latency(5.0);
   acc.add_soft_timeout();
+  acc.add_missed_deadline();
   const msg::LoopStatistics first = acc.sample(false);
   EXPECT_EQ(first.latency_max_us(), 5.0);
+  EXPECT_EQ(first.soft_timeouts(), 1u);
+  EXPECT_EQ(first.missed_deadlines(), 1u);
   acc.add_latency(7.0);
+  acc.add_missed_deadline();
   acc.add_missed_deadline();
   const msg::LoopStatistics second = acc.sample(false);
   EXPECT_EQ(second.latency_p50_us(), 7.0);  // only this window's sample
+  EXPECT_EQ(second.soft_timeouts(), 0u);    // and only its counts
+  EXPECT_EQ(second.missed_deadlines(), 2u);
   const msg::LoopStatistics run = acc.sample(true);
   EXPECT_EQ(run.latency_p50_us(), 5.0);
   EXPECT_EQ(run.latency_max_us(), 7.0);
   EXPECT_EQ(run.soft_timeouts(), 1u);
-  EXPECT_EQ(run.missed_deadlines(), 1u);
+  EXPECT_EQ(run.missed_deadlines(), 3u);
 }
 
 TEST(LoopStatisticsTest, JitterIsTheDistanceOfEachPeriodFromTheNominal) {

@@ -360,6 +360,9 @@ PY
     # An unknown command is named, with the commands there are (issue 21).
     expect_exit 2 "unknown command 'bogus' (commands: run, compare, diff, sweep, recover, echo, top)" \
       "$armloop" bogus
+    # top --once with no bench says so and exits 1 (it printed empty tables and exited 0). Domain
+    # 121: no other case uses it.
+    expect_exit 1 "no armloop bench on domain 121" "$armloop" top --once --domain 121
     log "help, version and bad input of armloop-plant, armloop-controller, armloop-supervisor, armloop run"
     ;;
   *)
