@@ -14,8 +14,9 @@
 namespace armloop::cli {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;  // the run failed (a fault, a timeout, an I/O error)
-inline constexpr int kExitUsage = 2;    // bad flags or bad input files: nothing was started
+inline constexpr int kExitFailure = 1;        // the run failed (a fault, a timeout, an I/O error)
+inline constexpr int kExitUsage = 2;          // bad flags or bad input files: nothing was started
+inline constexpr int kExitInterrupted = 130;  // stopped on request (SIGINT, SIGTERM): 128 + 2
 
 // Adds --version and --log-level to `app`. `log_level` receives the chosen level name.
 void add_common_flags(CLI::App& app, const std::string& version, std::string& log_level);

@@ -108,6 +108,8 @@ std::string state_name(msg::ParticipantState state) {
       return "done";
     case msg::PARTICIPANT_FAILED:
       return "failed";
+    case msg::PARTICIPANT_STOPPED:
+      return "stopped";
   }
   return "?";
 }

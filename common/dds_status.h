@@ -40,6 +40,13 @@ class StatusPublisher {
   WriterGuid command_writer_{};
 };
 
+// How long a process's last status waits for acknowledgements as it exits with `exit_code`: 2 s,
+// but 200 ms after a stop on request (130): Ctrl-C reaches every process, the supervisor's reader
+// goes first, and the others then waited their whole 2 s for it (a stop took 2.2 s).
+inline std::chrono::milliseconds exit_flush_timeout(int exit_code) {
+  return std::chrono::milliseconds(exit_code == 130 ? 200 : 2000);
+}
+
 // Takes the next sample with valid data; false when none is left. Samples without data (an
 // instance disposed or without writers) are skipped here; readers that care use take_any.
 template <class T>

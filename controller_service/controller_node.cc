@@ -11,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/cli.h"
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
@@ -118,23 +119,22 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
     const bool matched = dds::wait_until(
         [&] {
           plant_finished();  // takes the statuses: the plant's participant, or its failure
-          return plant_.failed() ||
+          return plant_.failed() || plant_.stopped() ||
                  (subscription_matches(state_reader_) >= 1 &&
                   (!centralized_ || subscription_matches(arm_reader_) >= 1) &&
                   commands_reach_plant() && matched_.matched_with(command_writer_, supervisor_));
         },
         [] { return stop_requested(); }, options_.ready_timeout);
     if (plant_.failed()) return 1;
+    if (plant_.stopped()) return stopped("the plant was stopped on request before the run started");
+    if (!matched && stop_requested()) return stopped("stopped before the run started");
     if (!matched) {
-      return fail(
-          stop_requested()
-              ? "stopped before the run started"
-              : "not matched within " + std::to_string(options_.ready_timeout.count() / 1000) +
-                    " s: the plant's joint state writer " +
-                    (subscription_matches(state_reader_) >= 1 ? "yes" : "no") +
-                    ", the plant's command reader " + (commands_reach_plant() ? "yes" : "no") +
-                    ", the supervisor's command reader " +
-                    (matched_.matched_with(command_writer_, supervisor_) ? "yes" : "no"));
+      return fail("not matched within " + std::to_string(options_.ready_timeout.count() / 1000) +
+                  " s: the plant's joint state writer " +
+                  (subscription_matches(state_reader_) >= 1 ? "yes" : "no") +
+                  ", the plant's command reader " + (commands_reach_plant() ? "yes" : "no") +
+                  ", the supervisor's command reader " +
+                  (matched_.matched_with(command_writer_, supervisor_) ? "yes" : "no"));
     }
     spdlog::debug("{}: matched after {:.3f} s", status_.name(), since_start());
     resume_if_restarted();
@@ -162,7 +162,8 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
         // Never a take on the state reader while listening: Fast DDS calls the listener with
         // that reader's lock held, and the listener then waits for this one.
         if (!listening) take_states();
-        if (stop_requested()) return fail("stopped at step " + std::to_string(steps()));
+        if (stop_requested()) return stopped("stopped at step " + std::to_string(steps()));
+        if (plant_.stopped()) return stopped("the plant was stopped on request");
         claim_again(std::chrono::steady_clock::now());
         // Quiet for a while (every state answered): the plant may be done, or gone.
         const auto now = std::chrono::steady_clock::now();
@@ -247,6 +248,14 @@ class ControllerRun : public dds::LoopListener::Target, public CommandOutlet {
     spdlog::error("{}: {}", status_.name(), message);
     status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(steps()), message);
     return 1;
+  }
+
+  // Stopped on request (SIGINT, SIGTERM), or its plant was: a stop, not a failure.
+  int stopped(const std::string& message) {
+    spdlog::info("{}: {} (stop requested)", status_.name(), message);
+    status_.publish(msg::PARTICIPANT_STOPPED, run_id_, static_cast<std::uint32_t>(steps()),
+                    message);
+    return cli::kExitInterrupted;
   }
 
   // A controller started again while its run is under way (the plant's status says RUNNING)
@@ -423,7 +432,7 @@ int run_controller_node(const ControllerNodeOptions& options) {
   try {
     ControllerRun run(participant, matched, listener, status, *received, spec, options);
     const int rc = run.run();
-    status.flush();
+    status.flush(dds::exit_flush_timeout(rc));
     return rc;
   } catch (const std::exception& e) {  // a checkpoint that does not fit, DDS refusing an entity
     spdlog::error("{}: {}", name, e.what());

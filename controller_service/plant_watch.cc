@@ -12,6 +12,7 @@ std::optional<std::string> PlantWatch::on_status(const msg::ParticipantStatus& s
   }
   if (instance_ != 0 && status.instance() != instance_) return std::nullopt;  // not the run's plant
   if (status.state() == msg::PARTICIPANT_DONE) done_ = true;
+  if (status.state() == msg::PARTICIPANT_STOPPED) stopped_ = true;
   if (status.state() != msg::PARTICIPANT_FAILED) return std::nullopt;
   failed_ = true;
   return "the plant failed: " + status.message().to_string();
@@ -19,7 +20,9 @@ std::optional<std::string> PlantWatch::on_status(const msg::ParticipantStatus& s
 
 std::optional<std::string> PlantWatch::on_gone(const std::string& participant,
                                                std::uint64_t instance) {
-  if (participant != "plant" || instance != instance_ || done_ || failed_) return std::nullopt;
+  if (participant != "plant" || instance != instance_ || done_ || failed_ || stopped_) {
+    return std::nullopt;
+  }
   failed_ = true;
   return std::string("the plant vanished (its status lost liveliness)");
 }

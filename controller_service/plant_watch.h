@@ -32,12 +32,13 @@ class PlantWatch {
   bool running() const { return running_; }  // the run is under way: a plant said RUNNING for it
   bool done() const { return done_; }        // the run's plant said DONE: the run is over
   bool failed() const { return failed_; }    // a failure was reported (on_status, on_gone)
+  bool stopped() const { return stopped_; }  // the run's plant was stopped on request (Ctrl-C)
   std::uint64_t instance() const { return instance_; }  // the run's plant; 0 before RUNNING
 
  private:
   std::uint64_t run_id_;
   std::uint64_t instance_ = 0;
-  bool seen_ = false, running_ = false, done_ = false, failed_ = false;
+  bool seen_ = false, running_ = false, done_ = false, failed_ = false, stopped_ = false;
 };
 
 }  // namespace armloop::controller

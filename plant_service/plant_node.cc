@@ -11,6 +11,7 @@
 #include <random>
 #include <string>
 
+#include "common/cli.h"
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
@@ -113,6 +114,14 @@ class PlantRun {
     spdlog::error("plant: {}", message);
     status_.publish(msg::PARTICIPANT_FAILED, run_id_, static_cast<std::uint32_t>(k_), message);
     return 1;
+  }
+
+  // Stopped on request (SIGINT, SIGTERM: someone's Ctrl-C): said as a stop, not a failure
+  // (issue 21: "[error] plant: stopped", and the verdict "plant failed: stopped").
+  int stopped(const std::string& message) {
+    spdlog::info("plant: {} (stop requested)", message);
+    status_.publish(msg::PARTICIPANT_STOPPED, run_id_, static_cast<std::uint32_t>(k_), message);
+    return cli::kExitInterrupted;
   }
 
   // Takes new events; returns true once the run-start event has been seen. Only the supervisor's
@@ -254,7 +263,7 @@ class PlantRun {
     clock_gettime(CLOCK_MONOTONIC, &now);
     clock.start(now);
     for (k_ = 0; k_ < cfg_.steps; ++k_) {
-      if (stop_requested()) return fail("stopped at step " + std::to_string(k_));
+      if (stop_requested()) return stopped("stopped at step " + std::to_string(k_));
       apply_due_events();
       if ((k_ % kPeerWatchSteps) == 0) {  // the others' status (128 ms at 500 Hz)
         if (const std::string why = watch_peers(); !why.empty()) return fail(why);
@@ -400,7 +409,8 @@ class LockstepDriver : public dds::LoopListener::Target {
                                      : run_.loop_.barrier().next_check(Clock::now()));
       if (finished_) break;
       if (stop_requested()) {
-        end_run(run_.fail("stopped at step " + std::to_string(run_.k_)));  // no callback steps on
+        end_run(
+            run_.stopped("stopped at step " + std::to_string(run_.k_)));  // no callback steps on
         break;
       }
       if (held_) {
@@ -538,19 +548,19 @@ int PlantRun::run() {
                io_.state_writer_matched_with(received_.writer);
       },
       [] { return stop_requested(); }, options_.ready_timeout);
+  if (!matched && stop_requested()) return stopped("stopped before the run started");
   if (!matched) {
-    return fail(stop_requested() ? "stopped before the run started"
-                                 : "not every controller matched within " +
-                                       std::to_string(options_.ready_timeout.count() / 1000) +
-                                       " s: " + io_.matches(cfg_.plant_state_readers));
+    return fail("not every controller matched within " +
+                std::to_string(options_.ready_timeout.count() / 1000) +
+                " s: " + io_.matches(cfg_.plant_state_readers));
   }
   status_.publish(msg::PARTICIPANT_READY, run_id_);
   spdlog::info("plant: ready ({} joints, {} steps, {})", n_, cfg_.steps,
                freerun_ ? "freerun" : "lockstep");
   if (!dds::wait_until([&] { return drain_events(); }, [] { return stop_requested(); },
                        options_.ready_timeout)) {
-    return fail(stop_requested() ? "stopped before the run started"
-                                 : "no run start from the supervisor");
+    if (stop_requested()) return stopped("stopped before the run started");
+    return fail("no run start from the supervisor");
   }
   if (joined_late_) {
     // Reported under run id 0: the run's plant is another process, and this status (same
@@ -567,7 +577,7 @@ int PlantRun::run() {
                 " (the supervisor names each joint's command writer before the start)");
   }
   if (const std::uint32_t unmatched = owners_unmatched(); unmatched != 0) {
-    if (stop_requested()) return fail("stopped before the run started");
+    if (stop_requested()) return stopped("stopped before the run started");
     return fail("joint " + joints_of(unmatched) + ": the state writer did not match its owner's " +
                 "reader within " + std::to_string(options_.ready_timeout.count() / 1000) +
                 " s (the owner's participant is not this plant's peer on its partition)");
@@ -618,7 +628,7 @@ int run_plant_node(const PlantNodeOptions& options) {
     status.publish(msg::PARTICIPANT_FAILED, received->sample.run_id(), 0, e.what());
     rc = dynamic_cast<const ConfigError*>(&e) != nullptr ? 2 : 1;
   }
-  status.flush();
+  status.flush(dds::exit_flush_timeout(rc));
   return rc;
 }
 

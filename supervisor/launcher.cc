@@ -14,6 +14,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/cli.h"
 #include "common/dds_participant.h"
 #include "common/dds_status.h"
 #include "common/dds_topics.h"
@@ -205,7 +206,13 @@ int reap(std::vector<Child>& children) {
       c.wall_s = std::chrono::duration<double>(Clock::now() - c.started).count();
       c.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
       c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      if (c.exit_code != 0) spdlog::warn("{} (pid {}) exited with {}", c.name, c.pid, c.exit_code);
+      // After Ctrl-C (the launcher forwards it): 130, stopped on request, or the supervisor's 1,
+      // its verdict interrupted: neither is a failure of its own to warn about.
+      if (stop_requested() && (c.exit_code == cli::kExitInterrupted || c.exit_code == 1)) {
+        spdlog::info("{} (pid {}) stopped (exit {})", c.name, c.pid, c.exit_code);
+      } else if (c.exit_code != 0) {
+        spdlog::warn("{} (pid {}) exited with {}", c.name, c.pid, c.exit_code);
+      }
     } else {
       ++running;
     }

@@ -43,12 +43,19 @@ std::string PeerTable::problem(bool tolerate_controller_loss) const {
     if (i > 0 && running_ && tolerate_controller_loss) continue;
     const Peer* p = find(i);
     if (p == nullptr) continue;
-    if (p->vanished && p->last.state() != msg::PARTICIPANT_DONE) {
+    const bool ended =
+        p->last.state() == msg::PARTICIPANT_DONE || p->last.state() == msg::PARTICIPANT_STOPPED;
+    if (p->vanished && !ended) {
       return name(i) + " vanished (no liveliness for " + std::to_string(dds::kStatusLease.count()) +
              " ms) in state " + dds::state_name(p->last.state());
     }
     if (p->last.state() == msg::PARTICIPANT_FAILED && p->last.run_id() == run_id_) {
       return name(i) + " failed: " + p->last.message().to_string();
+    }
+    // Stopped on request (someone's Ctrl-C or SIGTERM to that process): the run cannot go on,
+    // and that is what it says, not a failure.
+    if (p->last.state() == msg::PARTICIPANT_STOPPED && p->last.run_id() == run_id_) {
+      return name(i) + " was stopped on request: " + p->last.message().to_string();
     }
   }
   return "";
@@ -87,7 +94,10 @@ bool PeerTable::controllers_finished() const {
     const Peer* p = find(i);
     if (p == nullptr) return false;
     const auto st = p->last.state();
-    if (st != msg::PARTICIPANT_DONE && st != msg::PARTICIPANT_FAILED && !p->vanished) return false;
+    if (st != msg::PARTICIPANT_DONE && st != msg::PARTICIPANT_FAILED &&
+        st != msg::PARTICIPANT_STOPPED && !p->vanished) {
+      return false;
+    }
   }
   return true;
 }

@@ -51,6 +51,7 @@ void StepRecorder::take_state(const msg::PlantState& s) {
   make_room(k);
   StepSamples& st = steps_[ring(k)];
   st.has_state = true;
+  newest_state_ = std::max<std::uint64_t>(newest_state_, k);
   st.payload_mass = s.payload_mass();
   st.safe_hold_mask = s.safe_hold_mask();
   st.lost_mask = s.lost_mask();
@@ -251,8 +252,10 @@ void StepRecorder::hand_on() {
   ++base_;
 }
 
-void StepRecorder::finish() {
+void StepRecorder::finish(bool stopped) {
   if (released_) throw std::logic_error("step recorder: the record was already finished");
+  // Stopped: the steps before the newest state ran (state k is out once step k − 1 is done).
+  if (stopped && !divergence_) stopped_end_ = std::min<std::uint64_t>(newest_state_, spec_.steps);
   advance();
   while (base_ <= spec_.steps) hand_on();
   released_ = true;

@@ -82,8 +82,11 @@ class StepRecorder {
   bool has_final_state() const { return final_state_; }  // state N arrived
   // The first state out of the divergence bounds, if any arrived.
   const std::optional<plant::Divergence>& divergence() const { return divergence_; }
-  // The steps the record holds: N, or up to the diverged state's.
-  std::uint64_t end_step() const { return divergence_ ? divergence_->step : spec_.steps; }
+  // The steps the record holds: N, or up to the diverged state's, or (a run stopped on request)
+  // up to the newest state that arrived.
+  std::uint64_t end_step() const {
+    return divergence_ ? divergence_->step : stopped_end_ ? *stopped_end_ : spec_.steps;
+  }
   // Every step of the record is complete: up to the diverged state, or every step and state N.
   bool finished() const {
     return divergence_ ? recorded_ >= divergence_->step : recorded_ >= spec_.steps && final_state_;
@@ -100,8 +103,10 @@ class StepRecorder {
   // Hands every step not yet handed on to the sink as it is (steps without a state are left out;
   // where no state k + 1 reports the applied torque, u is the command limited as the plant
   // would), then the record's end (samples_lost, guard events, refused commands, divergence).
-  // Once; throws std::logic_error after that. The record ends before a diverged state.
-  void finish();
+  // Once; throws std::logic_error after that. The record ends before a diverged state; with
+  // `stopped` (the run was stopped on request) at the newest state that arrived: the steps after
+  // it never ran, and are not lost (a Ctrl-C at step 911 of 20 000 counted 19 089 lost).
+  void finish(bool stopped = false);
 
  private:
   // What arrived for step k, beside its rows.
@@ -153,6 +158,8 @@ class StepRecorder {
   std::uint64_t samples_lost_ = 0;               // of the steps handed on
   std::optional<LostStep> first_lost_;
   std::uint32_t prev_hold_ = 0, prev_lost_ = 0;  // the masks of the newest state handed on
+  std::uint64_t newest_state_ = 0;               // the newest state's step taken
+  std::optional<std::uint64_t> stopped_end_;     // finish(true): the record's end
   bool final_state_ = false;
   std::uint32_t reassignable_ = 0;  // bit j: joint j + 1 reported lost since its owner was set
   bool released_ = false;           // finish ran

@@ -143,13 +143,13 @@ class SupervisorRun {
           return !peer_problem().empty() || (peers_.all_ready() && owners_.all_claimed());
         },
         [] { return stop_requested(); }, o_.ready_timeout);
+    if (stop_requested()) {
+      why = "stopped on request before the run started";
+      return false;
+    }
     why = peer_problem();
     if (ok && why.empty()) return true;
     if (!why.empty()) return false;
-    if (stop_requested()) {
-      why = "stopped before the run started";
-      return false;
-    }
     why = "not ready within " + std::to_string(o_.ready_timeout.count() / 1000) +
           " s: " + peers_.not_ready() + " on domain " + std::to_string(o_.domain);
     return false;
@@ -222,14 +222,16 @@ class SupervisorRun {
         why = "the plant finished but samples are missing, first at " + recorder_->first_missing();
         return false;
       }
+      // A stop first: Ctrl-C reaches every process at once, and the others' STOPPED (or a
+      // plant's FAILED) must not read as the reason of a run the user stopped.
+      if (stop_requested()) {
+        why = "stopped on request at step " + std::to_string(recorded);
+        return false;
+      }
       why = peer_problem();
       if (!why.empty()) {
         // Let what is already in flight arrive before giving up.
         drain();
-        return false;
-      }
-      if (stop_requested()) {
-        why = "stopped at step " + std::to_string(recorded);
         return false;
       }
       if (Clock::now() - last_sample > o_.stall_timeout) {
@@ -278,7 +280,7 @@ class SupervisorRun {
     Verdict verdict;
     try {
       if (!recorder_) throw InputError(failure);  // record.pb could not be made
-      recorder_->finish();
+      recorder_->finish(stop_requested());        // a stopped run's record ends where it stopped
       stream_.reset();
       const auto end_of = [&](const RecordFile& file) {
         const RunRecord& r = file.record;
@@ -293,7 +295,9 @@ class SupervisorRun {
         return end;
       };
       verdict = finish_streamed_run(
-          dir, cfg_, o_.mode, timing(wall), end_of, o_.figures,
+          // No figures after a stop: drawing them took seconds, and the launcher killed the
+          // supervisor 5 s after Ctrl-C (issue 21). plot_run.py draws them from the directory.
+          dir, cfg_, o_.mode, timing(wall), end_of, o_.figures && !stop_requested(),
           [&](const std::string& d) { write_checkpoints(d); }, rec);
     } catch (const InputError& e) {
       spdlog::error("supervisor: {}", e.what());
@@ -309,8 +313,10 @@ class SupervisorRun {
     // The verdict on the status, for `armloop top` and the launcher: DONE when the run reached
     // its end (whatever the verdict), FAILED when it did not. The message field holds 255 bytes.
     const bool reached_end = failure.empty() && !end.interrupted;
-    status_.publish(reached_end ? msg::PARTICIPANT_DONE : msg::PARTICIPANT_FAILED, run_id_,
-                    recorded, "verdict " + line.substr(0, 240));
+    status_.publish(reached_end       ? msg::PARTICIPANT_DONE
+                    : end.interrupted ? msg::PARTICIPANT_STOPPED
+                                      : msg::PARTICIPANT_FAILED,
+                    run_id_, recorded, "verdict " + line.substr(0, 240));
     status_.flush();
     return verdict_exit_code(verdict.status);
   }

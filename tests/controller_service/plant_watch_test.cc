@@ -45,6 +45,18 @@ TEST(PlantWatchTest, AnyPlantsStatusSaysAPlantIsUpOnlyThisRunsSaysMore) {
   EXPECT_FALSE(w.failed());
 }
 
+// The run's plant stopped on request: the controller ends as a stop; no failure, and its leaving
+// afterwards is not "the plant vanished".
+TEST(PlantWatchTest, ThePlantStoppedOnRequestIsAStopNotAFailure) {
+  PlantWatch w(kRun);
+  w.on_status(status(msg::PARTICIPANT_RUNNING));
+  EXPECT_EQ(w.on_status(status(msg::PARTICIPANT_STOPPED)), std::nullopt);
+  EXPECT_TRUE(w.stopped());
+  EXPECT_FALSE(w.failed());
+  EXPECT_EQ(w.on_gone("plant", kPlant), std::nullopt);
+  EXPECT_FALSE(w.failed());
+}
+
 TEST(PlantWatchTest, OtherParticipantsStatusesAreNotThePlants) {
   PlantWatch w(kRun);
   for (const char* who : {"supervisor", "controller-1"}) {

@@ -160,8 +160,8 @@ case $case_name in
   sigint)
     domain=$1
     shm_before=$(ls /dev/shm | sort)
-    "$armloop" run --mode freerun --domain "$domain" "$scen/payload.textproto" --out "$tmp/run" \
-      --no-figures > "$tmp/run.out" 2>&1 &
+    "$armloop" run --mode freerun --domain "$domain" "$src/tests/supervisor/data/long-40s.textproto" \
+      --out "$tmp/run" --no-figures > "$tmp/run.out" 2>&1 &
     launcher=$!
     started+=("$launcher")
     # Wait (bounded) until the run is under way: the plant's loop statistics reach the log only
@@ -174,11 +174,27 @@ case $case_name in
     done
     [[ ${#children[@]} -ge 4 ]] || fail "the launcher did not start 4 processes: ${children[*]}"
     started+=("${children[@]}")
-    sleep 1.5  # let the run reach its loop (a stop at start-up is the easier case)
+    # Let the run reach its loop (a stop at start-up is the easier case): 40 s of free run, so
+    # that the stop comes while it steps.
+    wait_for_file_line "$tmp/run/record.pb" "" 30 || true
+    sleep 2
+    t0=$EPOCHREALTIME
     kill -INT "$launcher"
     rc=0
     wait "$launcher" || rc=$?
+    stop_ms=$("$py" -c "import sys; print(round((float(sys.argv[2]) - float(sys.argv[1])) * 1000))" "$t0" "$EPOCHREALTIME")
     [[ $rc -eq 130 ]] || fail "launcher exit $rc, expected 130"
+    # A stop the user asked for reads as one (issue 21): no error, nothing "failed", no process
+    # killed for not stopping; the verdict is interrupted, for the stop, with no step after it
+    # counted lost.
+    if grep -n "\[error\]\|failed\|did not stop" "$tmp/run.out"; then fail "the stop reads as a failure"; fi
+    j="$tmp/run/summary.json"
+    [[ $(summary "$j" "d['verdict']['status']") == interrupted ]] || fail "verdict $(summary "$j" "d['verdict']")"
+    summary "$j" "d['verdict']['problems'][0]" | grep -q "^stopped on request at step" \
+      || fail "the verdict's reason: $(summary "$j" "d['verdict']['problems']")"
+    lost=$(summary "$j" "d['samples_lost']")
+    recorded=$(summary "$j" "d['steps_recorded']")
+    [[ $lost -lt 100 ]] || fail "$lost steps counted lost after a stop at step $recorded"
     for pid in "${children[@]}"; do
       if kill -0 "$pid" 2> /dev/null; then fail "child $pid still running after the launcher exited"; fi
     done
@@ -186,7 +202,7 @@ case $case_name in
     # New segments only: others' may come and go meanwhile (they are not this run's).
     left=$(comm -13 <(echo "$shm_before") <(echo "$shm_after") | tr '\n' ' ')
     [[ -z $left ]] || fail "shared-memory segments left: $left"
-    log "SIGINT: launcher exit 130, ${#children[@]} children gone, /dev/shm as before"
+    log "SIGINT at step $recorded: launcher exit 130 after $stop_ms ms, ${#children[@]} children gone, verdict interrupted ($lost steps lost before the stop), /dev/shm as before"
     ;;
   monitor)
     domain=$1

@@ -8,6 +8,7 @@ namespace armloop::supervisor {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr std::uint64_t kRun = 9;
 
@@ -48,6 +49,23 @@ TEST(PeerTableTest, AFailureOrADepartureIsTheRunsProblemUnlessLossesAreTolerated
   EXPECT_EQ(t.problem(true), "");  // faults.on_loss: hold: the plant contains it
   t.take(status("plant", msg::PARTICIPANT_FAILED));
   EXPECT_THAT(t.problem(true), HasSubstr("plant failed"));
+}
+
+// A process stopped on request (its own Ctrl-C or SIGTERM) ends the run as a stop, not a failure;
+// having said so, its leaving is no vanishing either; a stopped controller has finished.
+TEST(PeerTableTest, AStopOnRequestIsSaidAsAStop) {
+  PeerTable t(1, kRun);
+  t.take(status("plant", msg::PARTICIPANT_READY));
+  t.take(status("controller-1", msg::PARTICIPANT_READY));
+  t.start_run();
+  msg::ParticipantStatus stopped = status("plant", msg::PARTICIPANT_STOPPED);
+  stopped.message("stopped at step 2381");
+  t.take(stopped);
+  EXPECT_EQ(t.problem(false), "plant was stopped on request: stopped at step 2381");
+  t.gone("plant", 1);
+  EXPECT_THAT(t.problem(false), Not(HasSubstr("vanished")));
+  t.take(status("controller-1", msg::PARTICIPANT_STOPPED));
+  EXPECT_TRUE(t.controllers_finished());
 }
 
 TEST(PeerTableTest, ASecondPlantProcessDoesNotStandForTheRunsPlant) {

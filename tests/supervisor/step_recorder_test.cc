@@ -196,6 +196,24 @@ TEST(StepRecorder, ACompleteRunGivesTheRowsOfItsSamples) {
   EXPECT_EQ(rec.guard_events, (std::vector<std::uint64_t>{21, 22}));  // step 2's
 }
 
+// issue 21: a Ctrl-C at step 911 of 20 000 reported 19 089 steps lost. A stopped run's record
+// ends at the newest state that arrived; only the gaps before it are lost.
+TEST(StepRecorder, AStoppedRunEndsAtItsNewestStateWithNothingLostAfter) {
+  for (const bool stopped : {true, false}) {
+    Recording t(spec(100, 2));
+    StepRecorder& r = t.r;
+    for (std::uint64_t k = 0; k <= 10; ++k) {
+      r.take_state(state(k));
+      if (k < 10 && k != 4) take_commands(r, k, 2);
+    }
+    r.take_command(command(1, 4, torque(4, 0)), kOwner);  // step 4: joint 2's never came
+    t.r.finish(stopped);
+    const RunRecord rec = t.sink.take(0);
+    EXPECT_EQ(rec.steps.size(), stopped ? 10u : 11u) << stopped;
+    EXPECT_EQ(rec.samples_lost, stopped ? 1u : 91u) << stopped;  // step 4; and 10..99 if not
+  }
+}
+
 TEST(StepRecorder, AMissingCommandLeavesItsStepIncompleteAndLost) {
   Recording t(spec(3, 2));
   StepRecorder& r = t.r;
