@@ -136,6 +136,10 @@ add_test(NAME plant_sim_cli
                  $<TARGET_FILE:armloop-plant-sim>)
 set_tests_properties(plant_sim_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 
+add_test(NAME compose_wrapper
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/compose_wrapper_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(compose_wrapper PROPERTIES LABELS "tool" TIMEOUT 60)
+
 add_test(NAME plot_scripts
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/plot_scripts_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(plot_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
