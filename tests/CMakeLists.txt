@@ -136,6 +136,11 @@ add_test(NAME plant_sim_cli
                  $<TARGET_FILE:armloop-plant-sim>)
 set_tests_properties(plant_sim_cli PROPERTIES LABELS "tool" TIMEOUT 60)
 
+add_test(NAME torque_replay
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/torque_replay_test.sh
+                 $<TARGET_FILE:armloop> $<TARGET_FILE:armloop-plant-sim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(torque_replay PROPERTIES LABELS "tool" TIMEOUT 120)
+
 add_test(NAME compose_wrapper
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/compose_wrapper_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(compose_wrapper PROPERTIES LABELS "tool" TIMEOUT 60)
