@@ -9,6 +9,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include <google/protobuf/util/json_util.h>
+
 #include "common/errors.h"
 #include "supervisor/record_stream.h"
 #include "supervisor/run_summary.h"
@@ -105,18 +107,76 @@ RecordInfo record_info(const RunConfig& cfg, const std::string& mode,
   return info;
 }
 
+namespace {
+
+// Every column of record.csv, in order: its name (per joint: this prefix and the joint's number),
+// unit and meaning. The header and columns.json are both made from it.
+struct ColumnSpec {
+  const char* name;
+  const char* unit;
+  const char* meaning;
+};
+constexpr ColumnSpec kTimeColumn{"t", "s", "time of step k, k·dt"};
+constexpr ColumnSpec kJointColumns[] = {
+    {"q", "rad", "true joint angle q(k)"},
+    {"qdot", "rad/s", "true joint rate q̇(k)"},
+    {"qd", "rad", "reference angle q_d(k)"},
+    {"qhat", "rad",
+     "the model's prediction of q(k+1), made at step k (eqs. 4, 8); nan without a model"},
+    {"u", "N·m", "torque applied over step k (the command, limited; the fallback while held)"},
+    {"k1_", "N·m/rad",
+     "PID gain K1 (eq. 3): u = K1·ε + K2·Σε + K3·Δε with ε = q − q_d, so that stabilizing gains "
+     "are negative (K1 = −12000 pulls q back to q_d)"},
+    {"k2_", "N·m/rad", "PID gain K2, on the sum of ε over the steps so far (eq. 3)"},
+    {"k3_", "N·m/rad", "PID gain K3, on the step difference ε(k) − ε(k−1) (eq. 3)"},
+    {"adapt", "0/1", "1: the gains adapted at this step (eq. 16; the stop rule let it)"},
+    {"qmeas", "rad", "the measured angle the controller saw (noise, quantization)"},
+    {"qdotmeas", "rad/s", "the measured rate the controller saw"},
+    {"em", "rad", "model error e_m(k) = q(k) − q̂(k), q̂(k) predicted at k − 1 (eq. 13)"},
+    {"eu", "controller's",
+     "virtual command error e*_u(k+1) (eqs. 7, 12): dimensionless for the normalized variant; "
+     "for the paper's, rad²/(N·m) of tracking term plus ρ·u in N·m, as printed"},
+    {"sens_model", "rad/(N·m)", "the controller's ∂q̂(k+1)/∂u(k) (eqs. 9-11, or ½dt²/J)"},
+    {"sens_true", "rad/(N·m)",
+     "the plant's ∂q(k+1)/∂u(k), a finite difference on a copy of the plant: in-process only, "
+     "nan otherwise"},
+};
+constexpr ColumnSpec kPayloadColumn{"payload_kg", "kg", "payload at the tip during step k"};
+
+}  // namespace
+
 std::string record_csv_header(int joint_count) {
-  std::string h = "t";
+  std::string h = kTimeColumn.name;
   for (int i = 1; i <= joint_count; ++i) {
-    const std::string j = std::to_string(i);
-    for (const char* c : {"q", "qdot", "qd", "qhat", "u"}) h += std::string(",") + c + j;
-    for (const char* c : {"k1_", "k2_", "k3_"}) h += std::string(",") + c + j;
-    h += ",adapt" + j;
-    for (const char* c : {"qmeas", "qdotmeas", "em", "eu", "sens_model", "sens_true"}) {
-      h += std::string(",") + c + j;
-    }
+    for (const ColumnSpec& c : kJointColumns) h += std::string(",") + c.name + std::to_string(i);
   }
-  return h + ",payload_kg";
+  return h + "," + kPayloadColumn.name;
+}
+
+std::string record_columns_json(int joint_count) {
+  record::RecordColumns table;
+  table.set_file("record.csv: one row per step k, 17 significant digits (doubles round-trip)");
+  const auto add = [&](const ColumnSpec& c, int joint) {
+    record::RecordColumn& col = *table.add_columns();
+    col.set_name(joint == 0 ? c.name : c.name + std::to_string(joint));
+    col.set_unit(c.unit);
+    col.set_meaning(c.meaning);
+    col.set_joint(static_cast<std::uint32_t>(joint));
+  };
+  add(kTimeColumn, 0);
+  for (int i = 1; i <= joint_count; ++i) {
+    for (const ColumnSpec& c : kJointColumns) add(c, i);
+  }
+  add(kPayloadColumn, 0);
+  std::string out;
+  google::protobuf::util::JsonPrintOptions o;
+  o.add_whitespace = true;
+  o.preserve_proto_field_names = true;
+  o.always_print_primitive_fields = true;  // joint 0 too
+  if (!google::protobuf::util::MessageToJsonString(table, &out, o).ok()) {
+    throw InputError("columns.json: the JSON printer refused the column table");
+  }
+  return out;
 }
 
 bool holds_interrupted_run(const std::string& dir) {
@@ -195,6 +255,11 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
     write_pb(dir + "/record.pb", cfg, mode, rec);
   }
   write_events(dir + "/events.csv", rec);
+  {  // the columns' units and meanings, beside the data (issue 21)
+    auto columns = open_out(dir + "/columns.json");
+    columns << record_columns_json(rec.joint_count);
+    if (!columns) throw InputError(dir + "/columns.json: write failed");
+  }
   const std::string sha = sha256_file(csv);
   const std::string json = summary_json(run_summary(cfg, mode, rec, metrics, timing, verdict, sha));
   auto out = open_out(dir + "/summary.json");

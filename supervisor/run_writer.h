@@ -18,6 +18,10 @@ namespace armloop::supervisor {
 // The CSV header for n joints (t; per joint q, qdot, qd, qhat, u, k1..k3, adapt, qmeas, qdotmeas,
 // em, eu, sens_model, sens_true; payload_kg).
 std::string record_csv_header(int joint_count);
+// columns.json beside record.csv: {"columns": [{"name", "unit", "meaning", "joint"}, ...] in the
+// header's order, "file": ...}, so that a reader of the CSV has the units and sign conventions
+// without the docs. Throws InputError if the JSON printer refuses.
+std::string record_columns_json(int joint_count);
 
 // The record header's fields of a run (the scenario's text, path and seed are the caller's).
 RecordInfo record_info(const RunConfig& cfg, const std::string& mode,

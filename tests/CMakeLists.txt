@@ -157,6 +157,8 @@ set_tests_properties(table_scripts PROPERTIES LABELS "tool" TIMEOUT 120)
 # script reads from a summary.json is a key path of the schema.
 armloop_test(sample_text_test SOURCES supervisor/sample_text_test.cc DEPS armloop::sample_text
              LABELS unit)
+armloop_test(run_writer_test SOURCES supervisor/run_writer_test.cc DEPS armloop::supervisor_io
+             LABELS unit)
 armloop_test(run_summary_test SOURCES supervisor/run_summary_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 add_executable(summary_key_paths supervisor/summary_key_paths_main.cc)
