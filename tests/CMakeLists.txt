@@ -141,6 +141,10 @@ add_test(NAME torque_replay
                  $<TARGET_FILE:armloop> $<TARGET_FILE:armloop-plant-sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(torque_replay PROPERTIES LABELS "tool" TIMEOUT 120)
 
+add_test(NAME setup_sets
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/setup_sets_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(setup_sets PROPERTIES LABELS "tool" TIMEOUT 60)
+
 add_test(NAME compose_wrapper
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/containers/compose_wrapper_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(compose_wrapper PROPERTIES LABELS "tool" TIMEOUT 60)
