@@ -223,8 +223,8 @@ int main(int argc, char** argv) {
                      "Replace the scenario's seed (initial weights, measurement noise)");
   cli::add_dds_flags(*run, domain, profile);  // distributed modes
   run->add_flag("--no-sensitivity-probe", no_probe,
-                "inprocess: skip the analysis-only finite difference of the plant (its record "
-                "column sens_true is then NaN, as in distributed runs)");
+                "inprocess: skip the analysis-only finite difference of the plant (then no "
+                "sensitivity.csv and no jacobian_sign_agreement; record.csv is the same)");
 
   auto* compare = app.add_subcommand("compare", "Compare the metrics of run directories");
   std::vector<std::string> runs;

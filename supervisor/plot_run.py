@@ -22,7 +22,7 @@ PROG = "plot_run"
 
 # Per-joint column block of record.csv, in order; "{i}" is the 1-based joint index.
 JOINT_FIELDS = ("q", "qdot", "qd", "qhat", "u", "k1_", "k2_", "k3_", "adapt", "qmeas",
-                "qdotmeas", "em", "eu", "sens_model", "sens_true")
+                "qdotmeas", "em", "eu", "sens_model")
 EVENT_FIELDS = ("t", "step", "kind", "value", "joint")
 
 # Line styles for joints (and runs) 1, 2, 3, ...: joint 1 solid, joint 2 dashed, as the paper.

@@ -3,6 +3,7 @@
 #include <openssl/evp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,7 +43,7 @@ void csv_line(std::string& line, const StepRow& step, const JointRow* rows, int 
       put(line, v);
     }
     line += r.adapt ? ",1" : ",0";
-    for (double v : {r.q_meas, r.qdot_meas, r.e_m, r.e_u, r.sens_model, r.sens_true}) {
+    for (double v : {r.q_meas, r.qdot_meas, r.e_m, r.e_u, r.sens_model}) {
       line += ',';
       put(line, v);
     }
@@ -58,6 +59,30 @@ void write_csv(const std::string& path, const RunRecord& rec) {
   const auto n = static_cast<std::size_t>(rec.joint_count);
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {
     csv_line(line, rec.steps[k], &rec.joints[k * n], rec.joint_count);
+    out << line << '\n';
+  }
+  if (!out) throw InputError(path + ": write failed");
+}
+
+// The analysis probe's column, apart from record.csv: a distributed plant cannot be copied, so
+// record.csv holds only what every mode records and stays comparable byte for byte (issue 21).
+bool has_true_sensitivity(const RunRecord& rec) {
+  return std::any_of(rec.joints.begin(), rec.joints.end(),
+                     [](const JointRow& r) { return std::isfinite(r.sens_true); });
+}
+
+void write_sensitivity_csv(const std::string& path, const RunRecord& rec) {
+  auto out = open_out(path);
+  out << sensitivity_csv_header(rec.joint_count) << '\n';
+  std::string line;
+  const auto n = static_cast<std::size_t>(rec.joint_count);
+  for (std::size_t k = 0; k < rec.steps.size(); ++k) {
+    line.clear();
+    put(line, rec.steps[k].t);
+    for (std::size_t i = 0; i < n; ++i) {
+      line += ',';
+      put(line, rec.joints[k * n + i].sens_true);
+    }
     out << line << '\n';
   }
   if (!out) throw InputError(path + ": write failed");
@@ -137,43 +162,65 @@ constexpr ColumnSpec kJointColumns[] = {
      "virtual command error e*_u(k+1) (eqs. 7, 12): dimensionless for the normalized variant; "
      "for the paper's, rad²/(N·m) of tracking term plus ρ·u in N·m, as printed"},
     {"sens_model", "rad/(N·m)", "the controller's ∂q̂(k+1)/∂u(k) (eqs. 9-11, or ½dt²/J)"},
-    {"sens_true", "rad/(N·m)",
-     "the plant's ∂q(k+1)/∂u(k), a finite difference on a copy of the plant: in-process only, "
-     "nan otherwise"},
 };
 constexpr ColumnSpec kPayloadColumn{"payload_kg", "kg", "payload at the tip during step k"};
+// sensitivity.csv: t, then this per joint.
+constexpr ColumnSpec kSensitivityColumn{
+    "sens_true", "rad/(N·m)",
+    "the plant's ∂q_i(k+1)/∂u_i(k), a central difference (±1 N·m) on copies of the plant at step "
+    "k; compare with record.csv's sens_model"};
+
+std::string joint_name(const ColumnSpec& c, int joint) {
+  return joint == 0 ? c.name : c.name + std::to_string(joint);
+}
+
+void add_column(record::RecordColumns& table, const ColumnSpec& c, int joint) {
+  record::RecordColumn& col = *table.add_columns();
+  col.set_name(joint_name(c, joint));
+  col.set_unit(c.unit);
+  col.set_meaning(c.meaning);
+  col.set_joint(static_cast<std::uint32_t>(joint));
+}
 
 }  // namespace
 
 std::string record_csv_header(int joint_count) {
   std::string h = kTimeColumn.name;
   for (int i = 1; i <= joint_count; ++i) {
-    for (const ColumnSpec& c : kJointColumns) h += std::string(",") + c.name + std::to_string(i);
+    for (const ColumnSpec& c : kJointColumns) h += "," + joint_name(c, i);
   }
   return h + "," + kPayloadColumn.name;
 }
 
-std::string record_columns_json(int joint_count) {
-  record::RecordColumns table;
+std::string sensitivity_csv_header(int joint_count) {
+  std::string h = kTimeColumn.name;
+  for (int i = 1; i <= joint_count; ++i) h += "," + joint_name(kSensitivityColumn, i);
+  return h;
+}
+
+std::string record_columns_json(int joint_count, bool with_sensitivity) {
+  record::RunColumns all;
+  record::RecordColumns& table = *all.add_files();
   table.set_file("record.csv: one row per step k, 17 significant digits (doubles round-trip)");
-  const auto add = [&](const ColumnSpec& c, int joint) {
-    record::RecordColumn& col = *table.add_columns();
-    col.set_name(joint == 0 ? c.name : c.name + std::to_string(joint));
-    col.set_unit(c.unit);
-    col.set_meaning(c.meaning);
-    col.set_joint(static_cast<std::uint32_t>(joint));
-  };
-  add(kTimeColumn, 0);
+  add_column(table, kTimeColumn, 0);
   for (int i = 1; i <= joint_count; ++i) {
-    for (const ColumnSpec& c : kJointColumns) add(c, i);
+    for (const ColumnSpec& c : kJointColumns) add_column(table, c, i);
   }
-  add(kPayloadColumn, 0);
+  add_column(table, kPayloadColumn, 0);
+  if (with_sensitivity) {
+    record::RecordColumns& probe = *all.add_files();
+    probe.set_file(
+        "sensitivity.csv: in-process runs only, one row per step k of record.csv, 17 significant "
+        "digits");
+    add_column(probe, kTimeColumn, 0);
+    for (int i = 1; i <= joint_count; ++i) add_column(probe, kSensitivityColumn, i);
+  }
   std::string out;
   google::protobuf::util::JsonPrintOptions o;
   o.add_whitespace = true;
   o.preserve_proto_field_names = true;
   o.always_print_primitive_fields = true;  // joint 0 too
-  if (!google::protobuf::util::MessageToJsonString(table, &out, o).ok()) {
+  if (!google::protobuf::util::MessageToJsonString(all, &out, o).ok()) {
     throw InputError("columns.json: the JSON printer refused the column table");
   }
   return out;
@@ -250,14 +297,21 @@ std::string write_run(const std::string& dir, const RunConfig& cfg, const std::s
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the run directory: " + ec.message());
   const std::string csv = dir + "/record.csv";
+  const bool probe = files == RecordFiles::kWriteAll && has_true_sensitivity(rec);
   if (files == RecordFiles::kWriteAll) {
     write_csv(csv, rec);
     write_pb(dir + "/record.pb", cfg, mode, rec);
   }
+  // An older in-process run's probe would pass for this run's.
+  if (probe) {
+    write_sensitivity_csv(dir + "/sensitivity.csv", rec);
+  } else {
+    std::filesystem::remove(dir + "/sensitivity.csv", ec);
+  }
   write_events(dir + "/events.csv", rec);
   {  // the columns' units and meanings, beside the data (issue 21)
     auto columns = open_out(dir + "/columns.json");
-    columns << record_columns_json(rec.joint_count);
+    columns << record_columns_json(rec.joint_count, probe);
     if (!columns) throw InputError(dir + "/columns.json: write failed");
   }
   const std::string sha = sha256_file(csv);

@@ -1,4 +1,5 @@
-// Writes a run directory: record.csv, record.pb, events.csv, summary.json (docs/interfaces.md).
+// Writes a run directory: record.csv, record.pb, events.csv, columns.json, summary.json, and
+// sensitivity.csv in-process (docs/interfaces.md).
 #pragma once
 
 #include <cstdint>
@@ -16,12 +17,17 @@
 namespace armloop::supervisor {
 
 // The CSV header for n joints (t; per joint q, qdot, qd, qhat, u, k1..k3, adapt, qmeas, qdotmeas,
-// em, eu, sens_model, sens_true; payload_kg).
+// em, eu, sens_model; payload_kg): what every mode records, so that an in-process and a
+// distributed record.csv of one scenario can be equal byte for byte.
 std::string record_csv_header(int joint_count);
-// columns.json beside record.csv: {"columns": [{"name", "unit", "meaning", "joint"}, ...] in the
-// header's order, "file": ...}, so that a reader of the CSV has the units and sign conventions
-// without the docs. Throws InputError if the JSON printer refuses.
-std::string record_columns_json(int joint_count);
+// sensitivity.csv's header (t; sens_true per joint): the in-process analysis probe, the plant's
+// ∂q(k+1)/∂u(k), which needs a copy of the plant and so exists in-process only.
+std::string sensitivity_csv_header(int joint_count);
+// columns.json beside record.csv: {"files": [{"file": "record.csv: ...", "columns": [{"name",
+// "unit", "meaning", "joint"}, ...]}, and sensitivity.csv's table when `with_sensitivity`]}, each
+// in its header's order, so that a reader of the CSV has the units and sign conventions without
+// the docs. Throws InputError if the JSON printer refuses.
+std::string record_columns_json(int joint_count, bool with_sensitivity = false);
 
 // The record header's fields of a run (the scenario's text, path and seed are the caller's).
 RecordInfo record_info(const RunConfig& cfg, const std::string& mode,

@@ -167,7 +167,8 @@ class SupervisorRun {
     const std::string dir = run_dir();
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    for (const char* f : {"summary.json", "record.csv", "events.csv"}) {
+    for (const char* f :
+         {"summary.json", "record.csv", "events.csv", "columns.json", "sensitivity.csv"}) {
       std::filesystem::remove(dir + "/" + f, ec);
     }
     std::vector<std::string> labels;

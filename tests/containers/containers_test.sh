@@ -203,7 +203,7 @@ print("first step %.2f s after the supervisor started, %.0f steps/s"
 EOF
 ) || fail "summary.json: not a complete run"
 log "summary complete: $timing"
-"$build/supervisor/armloop" run --mode inprocess --no-sensitivity-probe \
+"$build/supervisor/armloop" run --mode inprocess \
   "$src/supervisor/scenarios/$scenario.textproto" --out "$tmp/inprocess" --no-figures > /dev/null
 cmp -s "$run/record.csv" "$tmp/inprocess/record.csv" \
   || fail "the containers' record differs from the in-process one"

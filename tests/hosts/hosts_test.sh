@@ -66,7 +66,7 @@ same_record() {
 }
 summary() { "$py_" -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
 inprocess() {  # inprocess SCENARIO_FILE OUT: the reference record
-  "$armloop" run --mode inprocess --no-sensitivity-probe "$1" --out "$2" --no-figures > /dev/null
+  "$armloop" run --mode inprocess "$1" --out "$2" --no-figures > /dev/null
 }
 joints_of() {
   local n

@@ -28,7 +28,7 @@ case $case_name in
   cyclone)
     domain=$1
     scenario="$src/tests/supervisor/data/long-40s.textproto"
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$armloop" run --mode inprocess "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     mkdir -p "$tmp/peer"
     "$peer" read "$tmp/peer" 120 "$domain" > "$tmp/reader.out" 2>&1 &
     reader=$!
@@ -73,7 +73,7 @@ case $case_name in
     # beside such a reader is a figure: scripts/bench-interop, docs/interfaces.md).
     domain=$1
     scenario="$src/tests/supervisor/data/long-40s.textproto"
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$armloop" run --mode inprocess "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     steps_per_s() { summary "$1/summary.json" "round(d['timing']['steps_per_second'])"; }
     stop_peer() {  # SIGTERM: the peer prints what it matched and ends; SIGKILL after 5 s
       kill -CONT "$1" 2> /dev/null || true

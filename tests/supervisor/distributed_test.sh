@@ -3,7 +3,9 @@
 # Each case uses its own DDS domain id, so cases can run in parallel.
 #   distributed_test.sh BUILD_DIR SOURCE_DIR CASE [ARGS]
 # Cases:
-#   identity DOMAIN SCENARIO...  lockstep records (and weight checkpoints) bit-identical to in-process
+#   identity DOMAIN SCENARIO...  lockstep records (and weight checkpoints) bit-identical to the
+#                                default in-process run (`armloop diff` says so); only in-process
+#                                writes sensitivity.csv
 #   freerun DOMAIN               a 5 s free run completes and reports its loop statistics
 #   missing_controller DOMAIN [SCENARIO JOINT]  the controller of JOINT never starts: the
 #                                supervisor fails within a bounded time, naming it and only it
@@ -47,7 +49,7 @@ case $case_name in
       > "$tmp/arm6-w10.textproto"
     for mode in inprocess lockstep freerun; do
       rc=0
-      "$armloop" run --mode $mode --domain "$domain" --no-sensitivity-probe "$tmp/arm6-w10.textproto" \
+      "$armloop" run --mode $mode --domain "$domain" "$tmp/arm6-w10.textproto" \
         --out "$tmp/$mode" --no-figures > "$tmp/$mode.out" 2>&1 || rc=$?
       [[ $rc == 3 ]] || fail "$mode: exit $rc, expected 3 (diverged)"
       j="$tmp/$mode/summary.json"
@@ -70,12 +72,27 @@ case $case_name in
     domain=$1
     shift
     for s in "$@"; do
-      "$armloop" run --mode inprocess --no-sensitivity-probe "$scen/$s.textproto" \
+      "$armloop" run --mode inprocess "$scen/$s.textproto" \
         --out "$tmp/$s-inprocess" --no-figures > /dev/null
       "$armloop" run --mode lockstep --domain "$domain" "$scen/$s.textproto" \
         --out "$tmp/$s-lockstep" --no-figures > "$tmp/$s.out" 2>&1 \
         || fail "$s: lockstep run failed"
       same_record "$tmp/$s-inprocess" "$tmp/$s-lockstep"
+      # The README's check, on the default in-process run: the analysis probe is in-process
+      # sensitivity.csv, not a record.csv column that would differ (issue 21).
+      "$armloop" diff "$tmp/$s-inprocess" "$tmp/$s-lockstep" > "$tmp/$s.diff" \
+        || fail "$s: armloop diff: $(cat "$tmp/$s.diff")"
+      [[ -s $tmp/$s-inprocess/sensitivity.csv ]] || fail "$s: in-process wrote no sensitivity.csv"
+      [[ ! -e $tmp/$s-lockstep/sensitivity.csv ]] || fail "$s: lockstep wrote a sensitivity.csv"
+      "$py" - "$tmp/$s-inprocess/sensitivity.csv" "$tmp/$s-inprocess/record.csv" << 'PY' \
+        || fail "$s: sensitivity.csv"
+import csv, math, sys
+probe = list(csv.reader(open(sys.argv[1])))
+rows = sum(1 for _ in open(sys.argv[2]))
+assert len(probe) == rows, (len(probe), rows)
+assert probe[0][0] == "t" and probe[0][1] == "sens_true1", probe[0]
+assert all(math.isfinite(float(v)) and float(v) > 0 for r in probe[1:] for v in r[1:])
+PY
       [[ $(summary "$tmp/$s-lockstep/summary.json" "d['complete']") == True ]] || fail "$s: incomplete"
       [[ $(summary "$tmp/$s-lockstep/summary.json" "d['mode']") == lockstep ]] || fail "$s: mode"
       log "$s: lockstep record identical to in-process ($(wc -l < "$tmp/$s-lockstep/record.csv") lines)"
@@ -139,9 +156,9 @@ case $case_name in
   two_domains)
     a=$1
     b=$2
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scen/payload-normalized.textproto" \
+    "$armloop" run --mode inprocess "$scen/payload-normalized.textproto" \
       --out "$tmp/ref-n" --no-figures > /dev/null
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scen/payload-fixed_pid-w10.textproto" \
+    "$armloop" run --mode inprocess "$scen/payload-fixed_pid-w10.textproto" \
       --out "$tmp/ref-f" --no-figures > /dev/null
     "$armloop" run --domain "$a" "$scen/payload-normalized.textproto" --out "$tmp/a" --no-figures \
       > "$tmp/a.out" 2>&1 &
@@ -235,7 +252,7 @@ case $case_name in
     domain=$1
     injector="$build/supervisor/armloop-fault-injector"
     scenario="$src/tests/supervisor/data/long-40s.textproto"
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$armloop" run --mode inprocess "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     "$armloop" run --mode lockstep --domain "$domain" "$scenario" --out "$tmp/run" --no-figures \
       > "$tmp/run.out" 2>&1 &
     launcher=$!
@@ -281,7 +298,7 @@ PY
     # scenario under ASan) once ended before, and the verdict could only count the plant's
     # refusals, not name the writer.
     scenario="$src/tests/supervisor/data/long-40s.textproto"
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$armloop" run --mode inprocess "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     "$outside" --domain "$domain" --joint 1 --duration-s 60 > "$tmp/outside.out" 2>&1 &
     outside_pid=$!
     started+=("$outside_pid")
@@ -319,7 +336,7 @@ PY
     domain=$1
     outside="$build/tests/outside_participant"
     scenario="$scen/payload.textproto"
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ref" --no-figures > /dev/null
+    "$armloop" run --mode inprocess "$scenario" --out "$tmp/ref" --no-figures > /dev/null
     "$outside" --domain "$domain" --joint 1 --as plant-impostor --duration-s 60 > "$tmp/outside.out" 2>&1 &
     outside_pid=$!
     started+=("$outside_pid")

@@ -385,7 +385,7 @@ PY
     # 40 s at 500 Hz: 20000 steps, about 11 s of lockstep here.
     scenario="$src/tests/supervisor/data/long-40s.textproto"
     steps=20000
-    "$armloop" run --mode inprocess --no-sensitivity-probe "$scenario" --out "$tmp/ip" \
+    "$armloop" run --mode inprocess "$scenario" --out "$tmp/ip" \
       --no-figures > "$tmp/ip.out" 2>&1 || fail "the in-process run failed"
     # plant_step FILE: the step of the newest PlantState `armloop echo` printed (0 if none yet).
     plant_step() {

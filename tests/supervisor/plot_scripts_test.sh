@@ -25,7 +25,7 @@ out, n, controller, nan_qhat = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.a
 os.makedirs(out, exist_ok=True)
 dt, rows = 0.002, 500
 fields = ("q", "qdot", "qd", "qhat", "u", "k1_", "k2_", "k3_", "adapt", "qmeas", "qdotmeas",
-          "em", "eu", "sens_model", "sens_true")
+          "em", "eu", "sens_model")
 header = ["t"] + [f"{f}{i}" for i in range(1, n + 1) for f in fields] + ["payload_kg"]
 with open(os.path.join(out, "record.csv"), "w") as f:
     f.write(",".join(header) + "\n")
@@ -42,7 +42,7 @@ with open(os.path.join(out, "record.csv"), "w") as f:
             gains = [-12000 * s, -160 / s, -300000 * (2 - s)]
             adapt = 1 if 0.2 < t < 0.7 else 0
             row += [q, 0.8 * w * math.cos(w * t), qd, qhat, 10 * e, *gains, adapt, q, 0.0,
-                    float("nan") if nan_qhat else qhat - q, 0.0, float("nan"), 1.0]
+                    float("nan") if nan_qhat else qhat - q, 0.0, float("nan")]
         row.append(8.0 if t >= 0.5 else 0.0)
         f.write(",".join("%.17g" % v for v in row) + "\n")
 with open(os.path.join(out, "events.csv"), "w") as f:

@@ -49,7 +49,7 @@ for s in payload-normalized payload-fixed_pid-w10; do
     # Another payload than the scenario's: its expectations may be missed (exit 1); the metrics
     # are what is compared.
     rc=0
-    "$bin" run --mode inprocess --no-sensitivity-probe "$tmp/$s-$m.textproto" --out "$tmp/single-$s-$m" \
+    "$bin" run --mode inprocess "$tmp/$s-$m.textproto" --out "$tmp/single-$s-$m" \
       --no-figures > /dev/null || rc=$?
     [[ $rc -le 1 ]] || fail "$s, $m kg: exit $rc"
     "$py" - "$tmp/sw/sweep.csv" "$tmp/single-$s-$m/summary.json" "$s" "$m" << 'PY' || fail "$s, $m kg: sweep != single run"
