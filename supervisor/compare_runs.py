@@ -70,10 +70,11 @@ def plot_overlay(np, plt, runs, path):
             e = np.asarray(run.data[f"q{i}"]) - np.asarray(run.data[f"qd{i}"])
             style = plot_run.LINE_STYLES[r % len(plot_run.LINE_STYLES)]
             ax.plot(t, e, linestyle=style, color=f"C{r % 10}", linewidth=1.3, label=run.label)
-        plot_run.draw_events(ax, events, annotate=(i == 1))
+        plot_run.draw_events(ax, events)
         ax.axhline(0.0, color="0.6", linewidth=0.8)
         ax.set_ylabel(f"$e_{i} = q_{i} - q_{{d{i}}}$ [rad]")
         ax.legend(loc="best")
+    plot_run.label_events(axes[0], events)
     out_dir = os.path.dirname(os.path.abspath(path))
     os.makedirs(out_dir, exist_ok=True)
     plot_run.save(plt, fig, path)

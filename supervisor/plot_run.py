@@ -159,9 +159,18 @@ def run_title(summary, run_dir):
     return " / ".join(parts) if parts else os.path.basename(os.path.normpath(run_dir))
 
 
+# Short names of the plant's safe-hold transitions (events.csv), which carry a joint.
+FAULT_EVENT_NAMES = {"joint_lost": "lost", "handover": "handover", "joint_live": "live"}
+
+
 def event_label(event):
-    """Return a short text for an event, e.g. 'payload 16'."""
-    return f"{event['kind']} {event['value']}".strip()
+    """Return a short text for an event: 'payload 8 kg', 'j1 lost', 'j1 live', or 'kind value'."""
+    kind, value, joint = event["kind"], event["value"], str(event.get("joint", "0"))
+    if kind == "payload":
+        return f"payload {value} kg"
+    if kind in FAULT_EVENT_NAMES:
+        return f"j{joint} {FAULT_EVENT_NAMES[kind]}" if joint not in ("", "0") else FAULT_EVENT_NAMES[kind]
+    return f"{kind} {value}".strip()
 
 
 def import_plotting():
@@ -183,14 +192,55 @@ def time_step(np, t):
     return float(np.median(np.diff(t))) if len(t) > 1 else 0.0
 
 
-def draw_events(ax, events, annotate):
-    """Draw a vertical dotted line at each event time; label them at the top if annotate."""
+# Event labels sit above the axes, in at most this many rows (the data stays clear of them).
+EVENT_LABEL_ROWS = 3
+EVENT_LABEL_ROW_PT = 10.5  # row height in points, for the 8 pt labels
+EVENT_LABEL_GAP_PX = 4     # the least horizontal space between two labels of one row
+
+
+def draw_events(ax, events):
+    """Draw a vertical dotted line at each event time."""
     for event in events:
         ax.axvline(event["t"], color="0.35", linestyle=":", linewidth=1.2)
-        if annotate:
-            ax.annotate(event_label(event), xy=(event["t"], 1.0), xycoords=("data", "axes fraction"),
-                        xytext=(3, -3), textcoords="offset points", ha="left", va="top",
-                        fontsize=8, color="0.25")
+
+
+def label_events(ax, events):
+    """Label the events above the axes; call it last, when every panel of the figure is drawn.
+
+    Labels never overlap: each takes the lowest row where it clears the previous label by
+    EVENT_LABEL_GAP_PX; a label that fits in none of EVENT_LABEL_ROWS rows is left out, and a
+    note at the axes' lower right says how many (every event stays a line, and is in events.csv).
+    Returns the label artists drawn.
+    """
+    if not events:
+        return []
+    fig = ax.figure
+    fig.tight_layout()  # the axes' final width (the labels above change only its height)
+    renderer = fig.canvas.get_renderer()
+    x0, x1 = ax.get_xlim()
+    row_end = [-float("inf")] * EVENT_LABEL_ROWS  # right edge of each row's last label, pixels
+    drawn, omitted = [], 0
+    for event in sorted(events, key=lambda e: e["t"]):
+        if not x0 <= event["t"] <= x1:
+            continue
+        left = ax.transData.transform((event["t"], 0.0))[0]
+        row = next((r for r in range(EVENT_LABEL_ROWS) if left >= row_end[r] + EVENT_LABEL_GAP_PX),
+                   None)
+        if row is None:
+            omitted += 1
+            continue
+        text = ax.annotate(event_label(event), xy=(event["t"], 1.0),
+                           xycoords=("data", "axes fraction"),
+                           xytext=(0, 2 + row * EVENT_LABEL_ROW_PT), textcoords="offset points",
+                           ha="left", va="bottom", fontsize=8, color="0.25", annotation_clip=False)
+        row_end[row] = text.get_window_extent(renderer).x1
+        drawn.append(text)
+    if omitted:
+        ax.annotate(f"+{omitted} more event{'s' if omitted > 1 else ''} (events.csv)",
+                    xy=(1.0, 0.0), xycoords="axes fraction", xytext=(-3, 3),
+                    textcoords="offset points", ha="right", va="bottom", fontsize=8, color="0.25",
+                    bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "0.7", "alpha": 0.9})
+    return drawn
 
 
 def make_panels(plt, n, title):
@@ -224,9 +274,10 @@ def plot_tracking(np, plt, n, data, events, title, path):
             # qhat on row k predicts q at step k+1.
             ax.plot(t + dt, qhat, "-.", color="C3", linewidth=1.1,
                     label=f"model $\\hat{{q}}_{i}$")
-        draw_events(ax, events, annotate=(i == 1))
+        draw_events(ax, events)
         ax.set_ylabel(f"joint {i} [rad]")
         ax.legend(loc="best")
+    label_events(axes[0], events)
     save(plt, fig, path)
 
 
@@ -243,12 +294,13 @@ def plot_errors(np, plt, n, data, events, summary, title, path):
             label += f" (RMS {rms[i]:.3g} rad)"
         ax.plot(t, e, linestyle=LINE_STYLES[(i - 1) % len(LINE_STYLES)], color=f"C{i - 1}",
                 linewidth=1.3, label=label)
-    draw_events(ax, events, annotate=True)
+    draw_events(ax, events)
     ax.axhline(0.0, color="0.6", linewidth=0.8)
-    ax.set_title(f"Position errors: {title}")
+    fig.suptitle(f"Position errors: {title}")  # the axes' top is the event labels'
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("error [rad]")
     ax.legend(loc="best")
+    label_events(ax, events)
     save(plt, fig, path)
 
 
@@ -280,9 +332,10 @@ def plot_gains(np, plt, n, data, events, title, path):
             curve, label = gain_curve(np, data[f"k{s}_{i}"], f"k{s}")
             ax.plot(t, curve, linestyle=style, color=f"C{s - 1}", linewidth=1.3, label=label)
         shade_adaptation(np, ax, t, data[f"adapt{i}"])
-        draw_events(ax, events, annotate=(i == 1))
+        draw_events(ax, events)
         ax.set_ylabel(f"joint {i}: $K/K(0)$")
         ax.legend(loc="best")
+    label_events(axes[0], events)
     save(plt, fig, path)
 
 

@@ -40,7 +40,17 @@ def main(argv):
     except ImportError:
         print("plot_sweep: matplotlib not available: figures skipped", file=sys.stderr)
         return
-    fig, axes = plt.subplots(len(joints), 1, figsize=(8, 2.6 * len(joints)), sharex=True,
+    # Colour: the controller; line style and marker: the pick time, each pick's points set a
+    # little apart on the payload axis, so that lines which coincide (the pick time does not
+    # matter) stay visible as such. The two keys sit beside the axes, off the data.
+    controllers = sorted({r["controller"] for r in rows})
+    picks = sorted({r["pick_time_s"] for r in rows}, key=lambda p: (math.isnan(p), p))
+    styles = [("-", "o", 6.5), ("--", "s", 5.0), (":", "^", 5.5), ("-.", "D", 4.0),
+              ((0, (5, 1, 1, 1)), "v", 5.5)]
+    payloads = sorted({r["payload_kg"] for r in rows})
+    spacing = min((b - a for a, b in zip(payloads, payloads[1:])), default=1.0)
+    dodge = 0.06 * spacing
+    fig, axes = plt.subplots(len(joints), 1, figsize=(10, 2.6 * len(joints) + 0.6), sharex=True,
                              squeeze=False)
     groups = {}
     for r in rows:
@@ -48,16 +58,33 @@ def main(argv):
     for ax, j in zip(axes[:, 0], joints):
         for (controller, pick), rs in sorted(groups.items()):
             rs = sorted(rs, key=lambda r: r["payload_kg"])
-            label = controller if math.isnan(pick) else f"{controller}, pick at {pick:g} s"
-            ax.plot([r["payload_kg"] for r in rs], [1e3 * r[f"rms{j}"] for r in rs], marker="o",
-                    label=label)
+            c = controllers.index(controller)
+            p = picks.index(pick)
+            line, marker, size = styles[p % len(styles)]
+            offset = (p - (len(picks) - 1) / 2) * dodge
+            ax.plot([r["payload_kg"] + offset for r in rs], [1e3 * r[f"rms{j}"] for r in rs],
+                    color=f"C{c % 10}", linestyle=line, marker=marker, markersize=size,
+                    markerfacecolor="none" if p else f"C{c % 10}", linewidth=1.3)
         ax.set_ylabel(f"joint {j} RMS [mrad]")
         ax.grid(alpha=0.3)
         ax.set_yscale("log")
-    axes[0, 0].legend(fontsize=8)
     axes[-1, 0].set_xlabel("payload [kg]")
+    from matplotlib.lines import Line2D
+    controller_keys = [Line2D([], [], color=f"C{c % 10}", linewidth=2.5, label=name)
+                       for c, name in enumerate(controllers)]
+    pick_keys = [Line2D([], [], color="0.3", linestyle=styles[p % len(styles)][0],
+                        marker=styles[p % len(styles)][1], markerfacecolor="none" if p else "0.3",
+                        label="no pick" if math.isnan(pick) else f"pick at {pick:g} s")
+                 for p, pick in enumerate(picks)]
     fig.suptitle("armloop sweep: RMS tracking error over the payload")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 0.72, 1))
+    first = fig.legend(handles=controller_keys, title="controller", loc="upper left",
+                       bbox_to_anchor=(0.73, 0.93), fontsize=8, title_fontsize=8, frameon=False)
+    below = first.get_window_extent(fig.canvas.get_renderer()).transformed(
+        fig.transFigure.inverted()).y0  # the pick times' key just under the controllers'
+    fig.legend(handles=pick_keys, title="pick time", loc="upper left",
+               bbox_to_anchor=(0.73, below - 0.02), fontsize=8, title_fontsize=8, frameon=False)
+    fig.add_artist(first)
     out = f"{argv[1]}/sweep.png"
     fig.savefig(out, dpi=110)
     print(out)

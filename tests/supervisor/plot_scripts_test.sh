@@ -88,6 +88,129 @@ done
 is_png "$tmp/overlay.png" || fail "overlay.png missing or not a PNG"
 grep -qx "$tmp/overlay.png" "$tmp/out.txt" || fail "overlay.png path not printed"
 
+# Event labels stay readable (issue 21): a 2-link run with a burst of safe-hold transitions (lost,
+# handover, live every 0.05-0.12 s) and a payload event. In every figure with labels, no two labels
+# overlap, each starts at its event's line, all sit above the axes (off the data), and the labels
+# left out for want of room are counted in a note.
+make_run "$tmp/dense" 2 neuro_pid 0
+"$py" - "$tmp/dense/events.csv" << 'EOF'
+import random, sys
+random.seed(1)
+rows, t = [], 0.05
+while t < 0.95:
+    k = round(t / 0.002)
+    rows += [(t, k, "joint_lost", k - 3, 1), (t + 0.01, k + 5, "handover", 0, 1),
+             (t + 0.03, k + 15, "joint_live", 0, 1)]
+    t += random.uniform(0.05, 0.12)
+rows.append((0.5, 250, "payload", 8, 0))
+with open(sys.argv[1], "w") as f:
+    f.write("t,step,kind,value,joint\n")
+    for r in sorted(rows):
+        f.write("%.17g,%d,%s,%g,%d\n" % r)
+EOF
+"$py" - "$src/supervisor" "$tmp/dense" "$tmp/neuro" << 'EOF' || fail "event labels: see above"
+import sys
+sys.path.insert(0, sys.argv[1])
+import plot_run, compare_runs
+
+np, plt = plot_run.import_plotting()
+checked = []
+
+
+def check(plt_, fig, path):
+    """plot_run.save, with the label layout checked first."""
+    fig.tight_layout()
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        labels = [a for a in ax.texts if a.get_text() in LABELS]
+        notes = [a for a in ax.texts if a.get_text().endswith("(events.csv)")]
+        if not labels:
+            continue
+        boxes = [a.get_window_extent(renderer) for a in labels]
+        for i, a in enumerate(boxes):
+            for b in boxes[i + 1:]:
+                assert not a.overlaps(b), f"{path}: labels overlap: {a} {b}"
+        top = ax.get_window_extent(renderer).y1
+        assert all(b.y0 >= top for b in boxes), f"{path}: a label inside the axes"
+        for a, b in zip(labels, boxes):
+            line_x = ax.transData.transform((a.xy[0], 0))[0]
+            assert abs(b.x0 - line_x) < 1.5, f"{path}: '{a.get_text()}' not at its line"
+        omitted = EVENTS - len(labels)
+        if omitted:
+            assert len(notes) == 1 and notes[0].get_text().startswith(f"+{omitted} more"), \
+                f"{path}: {omitted} labels left out, note {[n.get_text() for n in notes]}"
+        else:
+            assert not notes, path
+        assert "payload 8 kg" in {a.get_text() for a in labels}, f"{path}: payload label"
+        checked.append((path, len(labels), omitted))
+    real_save(plt_, fig, path)
+
+
+real_save = plot_run.save
+plot_run.save = check
+n, data = plot_run.load_record(sys.argv[2])
+events = plot_run.load_events(sys.argv[2])
+EVENTS = len(events)
+LABELS = {plot_run.event_label(e) for e in events}
+assert LABELS >= {"j1 lost", "j1 handover", "j1 live", "payload 8 kg"}, LABELS
+out = sys.argv[2]
+plot_run.plot_tracking(np, plt, n, data, events, "dense", f"{out}/tracking.png")
+plot_run.plot_errors(np, plt, n, data, events, {}, "dense", f"{out}/errors.png")
+plot_run.plot_gains(np, plt, n, data, events, "dense", f"{out}/gains.png")
+runs = [compare_runs.Run(sys.argv[2]), compare_runs.Run(sys.argv[3])]
+compare_runs.plot_overlay(np, plt, runs, f"{out}/overlay.png")
+assert len(checked) == 4, checked
+assert any(o > 0 for _, _, o in checked), f"the burst was expected to need the note: {checked}"
+for c in checked:
+    print("event labels: %s: %d drawn, %d left out" % c)
+EOF
+
+# sweep.png: the keys beside the axes, off the data; every (controller, pick time) a line.
+"$py" - "$tmp/sweep" << 'EOF'
+import csv, os, sys
+os.makedirs(sys.argv[1], exist_ok=True)
+with open(os.path.join(sys.argv[1], "sweep.csv"), "w") as f:
+    w = csv.writer(f)
+    w.writerow(["controller", "payload_kg", "pick_time_s", "rms1", "rms2"])
+    for c, base in (("neuro_pid/normalized", 1e-3), ("fixed_pid", 3e-3)):
+        for pick in (1.0, 2.0, 3.0):
+            for m in (0, 4, 8, 16):
+                w.writerow([c, m, pick, base * (1 + m / 16), base * (1 + m / 20)])
+EOF
+"$py" - "$src/supervisor" "$tmp/sweep" << 'EOF' || fail "sweep.png layout: see above"
+import sys
+sys.path.insert(0, sys.argv[1])
+import matplotlib
+matplotlib.use("Agg")
+import matplotlib.figure
+import plot_sweep
+
+figs = []
+real_savefig = matplotlib.figure.Figure.savefig
+
+
+def savefig(fig, path, **kw):
+    figs.append(fig)
+    real_savefig(fig, path, **kw)
+
+
+matplotlib.figure.Figure.savefig = savefig
+plot_sweep.main(["plot_sweep.py", sys.argv[2]])
+(fig,) = figs
+fig.canvas.draw()
+r = fig.canvas.get_renderer()
+axes = [ax.get_window_extent(r) for ax in fig.axes]
+legends = [legend.get_window_extent(r) for legend in fig.legends]
+assert len(legends) == 2, legends
+for box in legends:
+    assert not any(box.overlaps(a) for a in axes), f"a key covers the data: {box}"
+assert not legends[0].overlaps(legends[1]), "the two keys overlap"
+assert all(len(ax.lines) == 6 for ax in fig.axes), [len(ax.lines) for ax in fig.axes]
+print("sweep.png: 2 keys beside the axes, 6 lines per joint")
+EOF
+is_png "$tmp/sweep/sweep.png" || fail "sweep.png missing or not a PNG"
+
 # Bad input: a missing column, a non-numeric value, no record.csv at all.
 mkdir -p "$tmp/nocol" "$tmp/nonnum" "$tmp/norecord"
 cut -d, -f3 --complement "$tmp/neuro/record.csv" > "$tmp/nocol/record.csv"
