@@ -1,10 +1,10 @@
 # Controller service: the per-joint controller cores (pure: no DDS, no threads, no I/O).
 armloop_library(controller_core
   SOURCES pid_gains.cc network_inputs.cc neuro_pid_params.cc neuro_pid.cc fixed_pid.cc
-          computed_torque.cc
+          computed_torque.cc acceleration_model.cc neuro_ff_params.cc neuro_ff.cc
   HEADERS joint_controller.h pid_gains.h pid_law.h sliding_mode.h two_layer_network.h
           network_inputs.h neuro_pid_params.h neuro_pid.h fixed_pid.h computed_torque.h
-          state_archive.h
+          state_archive.h acceleration_model.h neuro_ff_params.h neuro_ff.h
   PUBLIC_DEPS armloop::common armloop::plant_core)
 
 # A joint's part of the run, resolved from the scenario (run_contract/), and its controller built

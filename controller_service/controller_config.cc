@@ -48,7 +48,7 @@ Entries index_entries(const pb::Scenario& s, int n, const FieldCheck& r) {
                 "-joint arm (1.." + std::to_string(n) + ", or 0 for all)",
             i);
     r.check(c.kind_case() != pb::JointController::KIND_NOT_SET, s, "controller", p,
-            "no controller kind (fixed_pid, neuro_pid or computed_torque)", i);
+            "no controller kind (fixed_pid, neuro_pid, neuro_ff or computed_torque)", i);
     if (c.joint() == 0) {
       r.check(e.fallback == nullptr, s, "controller", p + ".joint", "a second entry for joint 0",
               i);
@@ -115,6 +115,34 @@ void apply_neuro_options(const pb::NeuroPid& np, NeuroPidParams& q) {
   }
 }
 
+// neuro_ff's ablations (scenario.proto: NeuroFf.option; the keys in controller_params.h).
+void apply_ff_options(const pb::NeuroFf& m, NeuroFfParams& q) {
+  const auto pick = [](const std::string& key, const std::string& value, const char* yes,
+                       const char* no) {
+    if (value != yes && value != no) {
+      throw ConfigError(key + ": unknown option '" + value + "' (one of: " + yes + ", " + no + ")");
+    }
+    return value == yes;
+  };
+  for (const auto& [key, value] : m.option()) {
+    if (key == "drift") {
+      q.drift = pick(key, value, "network", "linear") ? AccelerationModel::Drift::kNetwork
+                                                      : AccelerationModel::Drift::kLinear;
+    } else if (key == "hidden") {
+      q.learn_hidden = pick(key, value, "learned", "frozen");
+    } else if (key == "input_gain") {
+      q.learn_gain = pick(key, value, "learned", "nominal");
+    } else if (key == "inputs") {
+      q.inputs = pick(key, value, "all", "own") ? FeedforwardInputs::kAllReferences
+                                                : FeedforwardInputs::kOwnReference;
+    } else if (key == "feedforward") {
+      q.feedforward = pick(key, value, "on", "off");
+    } else {
+      throw ConfigError("unknown option '" + key + "' (" + keys_of(params::kNeuroFfOption) + ")");
+    }
+  }
+}
+
 // Resolves one joint's entry `c` (index `ci` in the file).
 class JointResolver {
  public:
@@ -139,6 +167,9 @@ class JointResolver {
       }
       case pb::JointController::kNeuroPid:
         neuro(c.neuro_pid(), spec);
+        break;
+      case pb::JointController::kNeuroFf:
+        neuro_ff(c.neuro_ff(), spec);
         break;
       case pb::JointController::KIND_NOT_SET:
         break;
@@ -219,6 +250,28 @@ class JointResolver {
     spec.save_weights = per_joint_path(rd.get<std::string>(kSaveWeights).value_or(""));
   }
 
+  void neuro_ff(const pb::NeuroFf& m, ControllerSpec& spec) const {
+    spec.kind = ControllerSpec::Kind::kNeuroFf;
+    const std::string path = p_ + ".neuro_ff";
+    const ParamReader rd = reader(m, path);
+    NeuroFfParams& q = spec.ff;
+    const auto [k, inertia] = gains_of(m.gains(), path + ".gains");
+    q.gains = spec.gains = k;
+    q.nominal_inertia = inertia;
+    q.dt = b_.dt();
+    q.torque_limit = b_.torque_limit;
+    q.joint = j_;
+    q.joint_count = b_.joint_count();
+    q.seed = b_.seed * 1000003ULL + static_cast<std::uint64_t>(j_ + 1);
+    for (const auto& c : params::kNeuroFfNumbers) q.*c.member = rd.read<double>(c.spec);
+    try {
+      apply_ff_options(m, q);
+      q.validate();
+    } catch (const ConfigError& e) {
+      r_.fail(s_, "controller", ci_, path, e.what());
+    }
+  }
+
   const pb::Scenario& s_;
   const contract::RunBasics& b_;
   const FieldCheck& r_;
@@ -252,6 +305,8 @@ std::string ControllerSpec::label() const {
       return "neuro_pid/" + neuro.variant;
     case Kind::kComputedTorque:
       return "computed_torque";
+    case Kind::kNeuroFf:
+      return "neuro_ff";
   }
   return "?";
 }

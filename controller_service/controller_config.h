@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "controller_service/neuro_ff_params.h"
 #include "controller_service/neuro_pid_params.h"
 #include "controller_service/pid_gains.h"
 #include "run_contract/run_basics.h"
@@ -16,10 +17,11 @@
 namespace armloop::controller {
 
 struct ControllerSpec {
-  enum class Kind { kFixedPid, kNeuroPid, kComputedTorque };
+  enum class Kind { kFixedPid, kNeuroPid, kComputedTorque, kNeuroFf };
   Kind kind = Kind::kFixedPid;
   PidGains gains = PidGains::Zero();  // fixed_pid, or neuro's K0
   NeuroPidParams neuro;               // kNeuroPid
+  NeuroFfParams ff;                   // kNeuroFf
   double ct_omega = 20.0;             // kComputedTorque
   double ct_nominal_payload = 0.0;
   // The scenario's |u| limit [N·m] (RunBasics::torque_limit): the PIDs stop integrating while
@@ -28,7 +30,7 @@ struct ControllerSpec {
   std::string load_weights;     // taken from the scenario's folder; empty: none
   std::string load_weights_at;  // "scenario:line: controller[i].neuro_pid.load_weights": messages
   std::string save_weights;     // relative to the run directory (or absolute); empty: none
-  std::string label() const;    // "neuro_pid/paper", "fixed_pid", "computed_torque"
+  std::string label() const;    // "neuro_pid/paper", "fixed_pid", "computed_torque", "neuro_ff"
   // Reads the whole arm's state (PlantState), not only its joint's.
   bool centralized() const { return kind == Kind::kComputedTorque; }
 };

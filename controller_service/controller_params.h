@@ -9,6 +9,7 @@
 // NeuroPidParams::validate()'s.
 #pragma once
 
+#include "controller_service/neuro_ff_params.h"
 #include "controller_service/neuro_pid_params.h"
 #include "run_contract/param_table.h"
 
@@ -22,6 +23,7 @@ using contract::gt;
 using contract::kJoints;
 using contract::kNoBound;
 using contract::le;
+using contract::lt;
 using contract::none;
 using contract::ParamSpec;
 using contract::ParamTable;
@@ -170,6 +172,59 @@ inline const NeuroNumber kNeuroScales[] = {
     {kNeuroPidScale["q_scale"], &NeuroPidParams::q_scale},
     {kNeuroPidScale["theta_min"], &NeuroPidParams::theta_min},
     {kNeuroPidScale["theta_max"], &NeuroPidParams::theta_max},
+};
+
+// The predictive feed-forward variant (neuro_ff_params.h; defaults equal NeuroFfParams{}'s,
+// tests/run_contract/param_table_test.cc holds them so).
+inline constexpr ParamSpec kNeuroFfSpecs[] = {
+    {"mu_output", PT::kDouble, dflt(0.15), gt(0), lt(2), "",
+     "NLMS step of the model's output layer and input gain", "μ_f"},
+    {"mu_hidden", PT::kDouble, dflt(0.1), ge(0), kNoBound, "",
+     "normalized-gradient step of the model's hidden layer", "μ_h"},
+    {"accel_scale", PT::kDouble, dflt(10), gt(0), kNoBound, "rad/s²",
+     "one unit of acceleration (and J · accel_scale one unit of torque)"},
+    {"qdot_scale", PT::kDouble, dflt(5), gt(0), kNoBound, "rad/s", "one unit of q̇ at the input"},
+    {"gain_min", PT::kDouble, dflt(0.2), gt(0), le(1), "",
+     "least input gain g = J_nominal / J_effective (projection)", "g_min"},
+    {"gain_max", PT::kDouble, dflt(5), ge(1), kNoBound, "",
+     "largest input gain g = J_nominal / J_effective (projection)", "g_max"},
+    {"init_weight_scale", PT::kDouble, dflt(2), gt(0), kNoBound, "",
+     "hidden weights ~ U(−s, s) / sqrt(inputs), seeded per joint", "s"},
+};
+inline constexpr ParamTable kNeuroFf = contract::param_table(
+    "armloop.scenario.NeuroFf", "controller_service/controller_config.cc", kNeuroFfSpecs);
+
+// NeuroFf.option: the ablations, by name.
+inline constexpr ParamSpec kNeuroFfOptionSpecs[] = {
+    {"drift", PT::kString, dflt_str("network"), kNoBound, kNoBound, "",
+     "f, the drift: a tanh network on the inputs, or linear in them", "", "", "network or linear"},
+    {"hidden", PT::kString, dflt_str("learned"), kNoBound, kNoBound, "",
+     "the network's hidden layer learned, or frozen at its random start", "", "",
+     "learned or frozen"},
+    {"input_gain", PT::kString, dflt_str("learned"), kNoBound, kNoBound, "",
+     "g learned, or held at 1 (the nominal inertia)", "", "", "learned or nominal"},
+    {"inputs", PT::kString, dflt_str("all"), kNoBound, kNoBound, "",
+     "the references of every joint at the model's input, or only its own", "", "", "all or own"},
+    {"feedforward", PT::kString, dflt_str("on"), kNoBound, kNoBound, "",
+     "the model's torque added to the PID's, or not (the model still learns)", "", "", "on or off"},
+};
+inline constexpr ParamTable kNeuroFfOption =
+    contract::map_key_table("armloop.scenario.NeuroFf", "option",
+                            "controller_service/controller_config.cc", kNeuroFfOptionSpecs);
+
+// Where each of neuro_ff's numbers goes in NeuroFfParams.
+struct FfNumber {
+  const ParamSpec& spec;
+  double NeuroFfParams::*member;
+};
+inline const FfNumber kNeuroFfNumbers[] = {
+    {kNeuroFf["mu_output"], &NeuroFfParams::mu_output},
+    {kNeuroFf["mu_hidden"], &NeuroFfParams::mu_hidden},
+    {kNeuroFf["accel_scale"], &NeuroFfParams::accel_scale},
+    {kNeuroFf["qdot_scale"], &NeuroFfParams::qdot_scale},
+    {kNeuroFf["gain_min"], &NeuroFfParams::gain_min},
+    {kNeuroFf["gain_max"], &NeuroFfParams::gain_max},
+    {kNeuroFf["init_weight_scale"], &NeuroFfParams::init_weight_scale},
 };
 
 inline constexpr ParamSpec kComputedTorqueSpecs[] = {

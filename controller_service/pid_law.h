@@ -35,11 +35,13 @@ class PidLaw {
   // taken out of the sum again (h and u with it). The plant clamps |u| to the limit anyway; the
   // sum must not grow meanwhile, or the joint overshoots by as much once the error turns
   // (docs/faults.md: after a long outage the arm spun, 6.4 rad). No limit: u = gains·h.
-  double saturate(const PidGains& gains, const std::optional<double>& limit) {
+  // `offset`: a torque added to the PID's (a feed-forward), so that the limit is on the sum.
+  double saturate(const PidGains& gains, const std::optional<double>& limit, double offset = 0.0) {
     const double u = gains.dot(h_);
-    if (!limit || !(std::abs(u) > *limit)) return u;
+    const double total = u + offset;
+    if (!limit || !(std::abs(total) > *limit)) return u;
     const double integral = gains[1] * h_[0];  // this step's integration's share of u
-    if ((u > 0) != (integral > 0) || integral == 0.0) return u;
+    if ((total > 0) != (integral > 0) || integral == 0.0) return u;
     sum_ -= h_[0];
     h_[1] = sum_;
     return gains.dot(h_);

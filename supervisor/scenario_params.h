@@ -38,6 +38,8 @@ inline std::vector<contract::ParamTable> scenario_param_tables() {
           ctrl::kNeuroPid,
           ctrl::kNeuroPidOption,
           ctrl::kNeuroPidScale,
+          ctrl::kNeuroFf,
+          ctrl::kNeuroFfOption,
           ctrl::kComputedTorque,
           plant_p::kMeasurement,
           run::kFaults,
@@ -94,10 +96,14 @@ inline std::vector<contract::StructuralField> scenario_structural_fields() {
       {"armloop.scenario.JointController", "neuro_pid",
        "the paper's neuro-adaptive PID (sections III-V); S1 = 10 hidden units, fixed at compile "
        "time"},
+      {"armloop.scenario.JointController", "neuro_ff",
+       "armloop's predictive feed-forward variant: the PID plus the joint's learned acceleration "
+       "model inverted on the reference (docs/method.md)"},
       {"armloop.scenario.JointController", "computed_torque",
        "computed torque on the nominal model: reads the whole arm's state (centralized)"},
       {"armloop.scenario.FixedPid", "gains", "its gains"},
       {"armloop.scenario.NeuroPid", "initial_gains", "K0, the gains the adaptation starts from"},
+      {"armloop.scenario.NeuroFf", "gains", "the feedback PID's gains (fixed)"},
       {"armloop.scenario.Faults", "script",
        "scripted faults, in time order; in-process runs ignore them (no processes to kill)"},
       {"armloop.scenario.Fault", "kill_controller",

@@ -113,6 +113,10 @@ armloop_test(neuro_pid_test SOURCES controller_service/neuro_pid_test.cc
              DEPS armloop::controller_core LABELS unit)
 armloop_test(fixed_pid_test SOURCES controller_service/fixed_pid_test.cc
              DEPS armloop::controller_core LABELS unit)
+armloop_test(acceleration_model_test SOURCES controller_service/acceleration_model_test.cc
+             DEPS armloop::controller_core LABELS unit)
+armloop_test(neuro_ff_test SOURCES controller_service/neuro_ff_test.cc
+             DEPS armloop::controller_core LABELS unit)
 armloop_test(state_archive_test SOURCES controller_service/state_archive_test.cc
              DEPS armloop::controller_core LABELS unit)
 armloop_test(computed_torque_test SOURCES controller_service/computed_torque_test.cc

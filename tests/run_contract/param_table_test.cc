@@ -310,6 +310,37 @@ TEST(ParamTableTest, DefaultsAreTheClassesDefaults) {
   EXPECT_DOUBLE_EQ(controller::params::kComputedTorque["omega_rad_s"].def.value, spec.ct_omega);
 }
 
+// neuro_ff's numbers: the table's defaults are NeuroFfParams{}'s, its bounds validate()'s, and
+// every number of the table goes somewhere.
+TEST(ParamTableTest, TheNeuroFfDefaultsAndBoundsAreTheParams) {
+  const controller::NeuroFfParams defaults;
+  const auto valid = [](const controller::params::FfNumber& n, double v) {
+    controller::NeuroFfParams p;
+    p.*n.member = v;
+    try {
+      p.validate();
+    } catch (const ConfigError&) {
+      return false;
+    }
+    return true;
+  };
+  for (const auto& n : controller::params::kNeuroFfNumbers) {
+    const ParamSpec& s = n.spec;
+    EXPECT_DOUBLE_EQ(s.def.value, defaults.*n.member) << s.field;
+    EXPECT_FALSE(valid(n, INFINITY)) << s.field;
+    EXPECT_FALSE(valid(n, std::nan(""))) << s.field;
+    for (const bool lower : {true, false}) {
+      const Bound& b = lower ? s.lo : s.hi;
+      if (!b.any()) continue;
+      const double toward_inside = lower ? INFINITY : -INFINITY;
+      EXPECT_EQ(valid(n, b.value), b.end == Bound::End::kClosed) << s.field << " " << b.value;
+      EXPECT_FALSE(valid(n, std::nextafter(b.value, -toward_inside))) << s.field;
+      EXPECT_TRUE(valid(n, std::nextafter(b.value, toward_inside))) << s.field;
+    }
+  }
+  EXPECT_EQ(std::size(controller::params::kNeuroFfNumbers), controller::params::kNeuroFf.count);
+}
+
 // The neuro-PID's numbers default to the variant's preset: the table's value is the paper's, its
 // text the normalized preset's where it differs.
 TEST(ParamTableTest, TheNeuroPidPresetsAreTheTablesDefaults) {
@@ -452,7 +483,8 @@ TEST(ParamTableTest, ThePageHasARowPerField) {
   EXPECT_THAT(md, HasSubstr("| `alpha_u` | optional double | 0.008 (paper), 0.02 (normalized) | "
                             "> 0 |  | learning rate of the PID gains | α_u, eq. 16 |"));
   EXPECT_THAT(
-      md, HasSubstr("At `controller[].fixed_pid.gains`, `controller[].neuro_pid.initial_gains`."));
+      md, HasSubstr("At `controller[].fixed_pid.gains`, `controller[].neuro_pid.initial_gains`, "
+                    "`controller[].neuro_ff.gains`."));
   EXPECT_THAT(md, HasSubstr("| `scale[\"theta_min\"]` | double | -0.5 |"));
   EXPECT_THAT(md, HasSubstr("| `links` | repeated Link |"));
   EXPECT_THAT(md, HasSubstr("\\|u\\| clamp"));  // a | in a cell is escaped
