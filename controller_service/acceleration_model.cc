@@ -60,6 +60,18 @@ bool AccelerationModel::learn(const Features& x, double u, double a) {
   return true;
 }
 
+bool AccelerationModel::restore(const HiddenWeights& w1, const OutputWeights& w2, double gain) {
+  if (w1.rows() != w1_.rows() || w1.cols() != w1_.cols() || w2.size() != w2_.size() ||
+      !w1.allFinite() || !w2.allFinite() || !std::isfinite(gain) || gain < config_.gain_min ||
+      gain > config_.gain_max) {
+    return false;
+  }
+  w1_ = w1;
+  w2_ = w2;
+  gain_ = gain;
+  return true;
+}
+
 bool AccelerationModel::all_finite() const {
   return w1_.allFinite() && w2_.allFinite() && std::isfinite(gain_);
 }

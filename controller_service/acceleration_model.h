@@ -59,6 +59,13 @@ class AccelerationModel {
   // non-finite entry and returns false then.
   bool learn(const Features& x, double u, double a);
 
+  const HiddenWeights& hidden_weights() const { return w1_; }
+  const OutputWeights& output_weights() const { return w2_; }
+  int features() const { return config_.features; }
+  // Starts from saved weights (a checkpoint): false, changing nothing, unless the sizes are this
+  // model's, every value is finite and g is within [gain_min, gain_max].
+  bool restore(const HiddenWeights& w1, const OutputWeights& w2, double gain);
+
   bool all_finite() const;
   // Checkpoint fields (state_archive.h): the learned weights and gain.
   template <class Self, class A>

@@ -27,6 +27,8 @@ const ParamSpec& kCtPayload = params::kComputedTorque["nominal_payload_kg"];
 const ParamSpec& kVariant = params::kNeuroPid["variant"];
 const ParamSpec& kLoadWeights = params::kNeuroPid["load_weights"];
 const ParamSpec& kSaveWeights = params::kNeuroPid["save_weights"];
+const ParamSpec& kFfLoadWeights = params::kNeuroFf["load_weights"];
+const ParamSpec& kFfSaveWeights = params::kNeuroFf["save_weights"];
 
 // Which `controller` entry serves each joint: its own, else the joint-0 entry.
 struct Entries {
@@ -234,20 +236,27 @@ class JointResolver {
     for (const auto& c : params::kNeuroConstants) {
       if (rd.has(c.spec)) rd.check(c.spec, q.*c.member);
     }
-    // "{joint}" in a path stands for the joint number, so one entry serves every joint.
-    const auto per_joint_path = [this](std::string path) {
+    weights_paths(rd, np, np_path, kLoadWeights, kSaveWeights, spec);
+  }
+
+  // The checkpoint paths of `m` (its fields `load` and `save`) into spec. "{joint}" in a path
+  // stands for the joint number, so one entry serves every joint.
+  void weights_paths(const ParamReader& rd, const google::protobuf::Message& m,
+                     const std::string& path, const ParamSpec& load, const ParamSpec& save,
+                     ControllerSpec& spec) const {
+    const auto per_joint_path = [this](std::string p) {
       const std::string token = "{joint}";
-      for (auto at = path.find(token); at != std::string::npos; at = path.find(token)) {
-        path.replace(at, token.size(), std::to_string(j_ + 1));
+      for (auto at = p.find(token); at != std::string::npos; at = p.find(token)) {
+        p.replace(at, token.size(), std::to_string(j_ + 1));
       }
-      return path;
+      return p;
     };
-    spec.load_weights = r_.path_of(per_joint_path(rd.get<std::string>(kLoadWeights).value_or("")));
+    spec.load_weights = r_.path_of(per_joint_path(rd.get<std::string>(load).value_or("")));
     if (!spec.load_weights.empty()) {
-      spec.load_weights_at = r_.at(np, kLoadWeights.field, -1, np_path + ".load_weights");
+      spec.load_weights_at = r_.at(m, load.field, -1, path + "." + load.field);
     }
     // Relative to the run directory.
-    spec.save_weights = per_joint_path(rd.get<std::string>(kSaveWeights).value_or(""));
+    spec.save_weights = per_joint_path(rd.get<std::string>(save).value_or(""));
   }
 
   void neuro_ff(const pb::NeuroFf& m, ControllerSpec& spec) const {
@@ -270,6 +279,7 @@ class JointResolver {
     } catch (const ConfigError& e) {
       r_.fail(s_, "controller", ci_, path, e.what());
     }
+    weights_paths(rd, m, path, kFfLoadWeights, kFfSaveWeights, spec);
   }
 
   const pb::Scenario& s_;

@@ -190,6 +190,10 @@ inline constexpr ParamSpec kNeuroFfSpecs[] = {
      "largest input gain g = J_nominal / J_effective (projection)", "g_max"},
     {"init_weight_scale", PT::kDouble, dflt(2), gt(0), kNoBound, "",
      "hidden weights ~ U(−s, s) / sqrt(inputs), seeded per joint", "s"},
+    {"load_weights", PT::kString, none("the random start (f = 0, g = 1)"), kNoBound, kNoBound, "",
+     "start from this model: a path relative to the scenario file, {joint} the joint number"},
+    {"save_weights", PT::kString, none("not saved"), kNoBound, kNoBound, "",
+     "write the learned model here: relative to the run directory, {joint} the joint number"},
 };
 inline constexpr ParamTable kNeuroFf = contract::param_table(
     "armloop.scenario.NeuroFf", "controller_service/controller_config.cc", kNeuroFfSpecs);

@@ -4,6 +4,7 @@
 
 #include "common/errors.h"
 #include "controller_service/controller_factory.h"
+#include "controller_service/neuro_ff.h"
 #include "controller_service/neuro_pid.h"
 #include "controller_service/weights_io.h"
 
@@ -17,13 +18,15 @@ std::unique_ptr<JointController> build_controller(const contract::RunBasics& bas
   auto c = make_controller(spec, basics.arm, joint);
   if (!spec.load_weights.empty()) {
     auto* pid = dynamic_cast<NeuroPid*>(c.get());
-    if (pid == nullptr) {
+    auto* ff = dynamic_cast<NeuroFf*>(c.get());
+    if (pid == nullptr && ff == nullptr) {
       throw ConfigError(spec.load_weights_at + ": joint " + std::to_string(joint + 1) +
-                        ": load_weights is only meaningful for neuro_pid");
+                        ": load_weights is only meaningful for neuro_pid and neuro_ff");
     }
     try {
-      pid->restore(weights_text ? parse_weights(*weights_text, spec.load_weights, *pid)
-                                : load_weights(spec.load_weights, *pid));
+      const std::string text = weights_text ? *weights_text : read_weights_text(spec.load_weights);
+      if (pid != nullptr) pid->restore(parse_weights(text, spec.load_weights, *pid));
+      if (ff != nullptr) parse_ff_weights(text, spec.load_weights, *ff);
     } catch (const InputError& e) {
       // The scenario's line that names the file, then the file's own place and reason.
       throw ConfigError(spec.load_weights_at + ": " + e.what());
@@ -73,12 +76,14 @@ std::string save_controller_weights(const std::string& scenario_name, const Cont
                                     const std::string& run_dir) {
   if (spec.save_weights.empty()) return "";
   const auto* pid = dynamic_cast<const NeuroPid*>(&c);
-  if (pid == nullptr) {
+  const auto* ff = dynamic_cast<const NeuroFf*>(&c);
+  if (pid == nullptr && ff == nullptr) {
     throw InputError("joint " + std::to_string(joint + 1) +
-                     ": save_weights is only meaningful for neuro_pid");
+                     ": save_weights is only meaningful for neuro_pid and neuro_ff");
   }
   const std::string target = weights_target(spec, run_dir);
-  save_weights(target, *pid, joint + 1, scenario_name);
+  write_weights_text(target, pid != nullptr ? format_weights(*pid, joint + 1, scenario_name)
+                                            : format_weights(*ff, joint + 1, scenario_name));
   return target;
 }
 

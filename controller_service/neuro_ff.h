@@ -37,6 +37,12 @@ class NeuroFf final : public StatefulController<NeuroFf> {
   void align(const JointInput& in, double u_now) override;
 
   const AccelerationModel& model() const { return model_; }
+  const NeuroFfParams& params() const { return params_; }
+  // Starts from a saved model (weights_io.h): false, changing nothing, if it does not fit.
+  bool restore_model(const AccelerationModel::HiddenWeights& w1,
+                     const AccelerationModel::OutputWeights& w2, double gain) {
+    return model_.restore(w1, w2, gain);
+  }
 
  private:
   friend class StatefulController<NeuroFf>;

@@ -33,7 +33,67 @@ void get(const google::protobuf::RepeatedField<double>& in, Matrix& m, const std
   }
 }
 
+// The checkpoint in `text`, or InputError naming `path` with the parser's line and column.
+record::WeightsCheckpoint parse_checkpoint(const std::string& text, const std::string& path) {
+  record::WeightsCheckpoint ckpt;
+  contract::FirstParseError errors;
+  google::protobuf::TextFormat::Parser parser;
+  parser.RecordErrorsTo(&errors);
+  if (!parser.ParseFromString(text, &ckpt)) {
+    throw InputError(path + ":" + (errors.first().empty() ? "1: parse error" : errors.first()) +
+                     " (not a WeightsCheckpoint in text format)");
+  }
+  return ckpt;
+}
+
+void expect_variant(const record::WeightsCheckpoint& ckpt, const std::string& variant,
+                    const std::string& path) {
+  if (ckpt.variant() != variant) {
+    throw InputError(path + ": weights of variant '" + ckpt.variant() + "', the controller is '" +
+                     variant + "'");
+  }
+}
+
+std::string print(const record::WeightsCheckpoint& ckpt) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(ckpt, &text);
+  return text;
+}
+
 }  // namespace
+
+std::string format_weights(const NeuroFf& ff, int joint, const std::string& scenario) {
+  record::WeightsCheckpoint ckpt;
+  const AccelerationModel& m = ff.model();
+  ckpt.set_variant("neuro_ff");
+  ckpt.set_joint(static_cast<unsigned>(joint));
+  ckpt.set_hidden_units(kFeedforwardHidden);
+  ckpt.set_model_inputs(static_cast<unsigned>(m.features()));
+  put(m.hidden_weights(), ckpt.mutable_model_w1());
+  put(m.output_weights(), ckpt.mutable_model_w2());
+  ckpt.set_input_gain(m.gain());
+  ckpt.set_scenario(scenario);
+  return print(ckpt);
+}
+
+void parse_ff_weights(const std::string& text, const std::string& path, NeuroFf& ff) {
+  const record::WeightsCheckpoint ckpt = parse_checkpoint(text, path);
+  expect_variant(ckpt, "neuro_ff", path);
+  const AccelerationModel& m = ff.model();
+  if (ckpt.model_inputs() != static_cast<unsigned>(m.features())) {
+    throw InputError(path + ": a model of " + std::to_string(ckpt.model_inputs()) +
+                     " inputs, the controller's has " + std::to_string(m.features()) +
+                     " (another arm, or inputs all/own)");
+  }
+  AccelerationModel::HiddenWeights w1 = m.hidden_weights();
+  AccelerationModel::OutputWeights w2 = m.output_weights();
+  get(ckpt.model_w1(), w1, path, "model_w1");
+  get(ckpt.model_w2(), w2, path, "model_w2");
+  if (!ff.restore_model(w1, w2, ckpt.input_gain())) {
+    throw InputError(path + ": non-finite weights, or input_gain " +
+                     std::to_string(ckpt.input_gain()) + " outside [gain_min, gain_max]");
+  }
+}
 
 std::string format_weights(const NeuroPid& pid, int joint, const std::string& scenario) {
   record::WeightsCheckpoint ckpt;
@@ -50,9 +110,7 @@ std::string format_weights(const NeuroPid& pid, int joint, const std::string& sc
   put(l.gains, ckpt.mutable_gains());
   put(l.theta, ckpt.mutable_theta());
   ckpt.set_scenario(scenario);
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(ckpt, &text);
-  return text;
+  return print(ckpt);
 }
 
 void write_weights_text(const std::string& path, const std::string& text) {
@@ -76,18 +134,8 @@ NeuroPid::Learned load_weights(const std::string& path, const NeuroPid& pid) {
 
 NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
                                 const NeuroPid& pid) {
-  record::WeightsCheckpoint ckpt;
-  contract::FirstParseError errors;
-  google::protobuf::TextFormat::Parser parser;
-  parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text, &ckpt)) {
-    throw InputError(path + ":" + (errors.first().empty() ? "1: parse error" : errors.first()) +
-                     " (not a WeightsCheckpoint in text format)");
-  }
-  if (ckpt.variant() != pid.params().variant) {
-    throw InputError(path + ": weights of variant '" + ckpt.variant() + "', the controller is '" +
-                     pid.params().variant + "'");
-  }
+  const record::WeightsCheckpoint ckpt = parse_checkpoint(text, path);
+  expect_variant(ckpt, pid.params().variant, path);
   NeuroPid::Learned l = pid.learned();
   get(ckpt.phi_w1(), l.phi.w1, path, "phi_w1");
   get(ckpt.phi_w2(), l.phi.w2, path, "phi_w2");

@@ -1,9 +1,11 @@
-// Weight checkpoints of the neuro-PID (idl/record.proto: WeightsCheckpoint, text format).
+// Weight checkpoints of the neuro-PID and of neuro_ff (idl/record.proto: WeightsCheckpoint, text
+// format).
 #pragma once
 
 #include <cstddef>
 #include <string>
 
+#include "controller_service/neuro_ff.h"
 #include "controller_service/neuro_pid.h"
 
 namespace armloop::controller {
@@ -24,6 +26,11 @@ NeuroPid::Learned load_weights(const std::string& path, const NeuroPid& pid);
 // The same from a checkpoint's text (as a supervisor ships it over DDS); `path` names its origin.
 NeuroPid::Learned parse_weights(const std::string& text, const std::string& path,
                                 const NeuroPid& pid);
+// neuro_ff's: its acceleration model. parse_ff_weights restores it into `ff`, or throws
+// InputError naming the file when the text is not a neuro_ff checkpoint of this model's sizes.
+std::string format_weights(const NeuroFf& ff, int joint, const std::string& scenario);
+void parse_ff_weights(const std::string& text, const std::string& path, NeuroFf& ff);
+
 // The file's text; throws InputError naming it when it cannot be opened, is not a regular file (a
 // FIFO, a device: refused without blocking) or is larger than kMaxWeightsBytes.
 std::string read_weights_text(const std::string& path);

@@ -96,6 +96,9 @@ target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${
 armloop_test(learning_goal_test SOURCES supervisor/learning_goal_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(learning_goal_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+armloop_test(feedforward_goal_test SOURCES supervisor/feedforward_goal_test.cc
+             DEPS armloop::supervisor_io LABELS regression)
+target_compile_definitions(feedforward_goal_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(run_config_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(inprocess_runner_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

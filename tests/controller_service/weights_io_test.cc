@@ -109,5 +109,59 @@ TEST_F(WeightsIoTest, EveryBadCheckpointIsNamedAtTheScenariosLineAndItsOwn) {
   EXPECT_THROW(read_all(scenario("/dev/zero")), ConfigError);
 }
 
+// neuro_ff's model goes through the same file: what one run learned and saved, the next starts
+// from, whole (the generalization scenario starts from nominal's model); a checkpoint of another
+// size or kind is refused at the scenario's line.
+TEST_F(WeightsIoTest, ANeuroFfModelIsSavedAndStartedFromWhole) {
+  const std::string path = dir_ + "/ff.textproto";
+  std::ofstream(path) << "name: \"t\"\nduration_s: 1\n"
+                      << "controller { joint: 0 neuro_ff {\n"
+                      << "  load_weights: \"m-{joint}.textproto\" } }\n";
+  const auto src = contract::ScenarioSource::parse(contract::read_scenario_text(path), path);
+  const contract::RunBasics b = contract::resolve_basics(src);
+  const auto specs = resolve_controllers(src, b);
+  ASSERT_EQ(specs[1].load_weights, dir_ + "/m-2.textproto");
+  // A model that has learned something: a few steps on a moving reference.
+  auto fresh = specs[1];
+  fresh.load_weights.clear();
+  auto learner = build_controller(b, fresh, 1);
+  ArmSignals arm;
+  arm.q = arm.qdot = arm.q_d = arm.qdot_d = arm.qddot_d = JointVector::Zero(2);
+  for (std::uint64_t k = 0; k < 50; ++k) {
+    arm.q_d[1] = 0.01 * static_cast<double>(k);
+    arm.qdot_d[1] = 5.0;
+    arm.qddot_d[1] = 1.0;
+    JointInput in;
+    in.step = k;
+    in.q = arm.q_d[1] + 0.001;
+    in.qdot = 4.0 + 0.01 * static_cast<double>(k);
+    in.q_d = arm.q_d[1];
+    in.q_d_next = arm.q_d[1] + 0.01;
+    in.arm = &arm;
+    learner->step(in);
+  }
+  const auto& learned = dynamic_cast<const NeuroFf&>(*learner);
+  ASSERT_NE(learned.model().gain(), 1.0);
+  write("m-2.textproto", format_weights(learned, 2, "t"));
+  const auto resumed = build_controller(b, specs[1], 1);
+  const auto& model = dynamic_cast<const NeuroFf&>(*resumed).model();
+  EXPECT_EQ(model.hidden_weights(), learned.model().hidden_weights());
+  EXPECT_EQ(model.output_weights(), learned.model().output_weights());
+  EXPECT_EQ(model.gain(), learned.model().gain());
+
+  const std::string at = path + ":4: controller[0].neuro_ff.load_weights: ";
+  write("m-1.textproto", "variant: \"paper\"\n");
+  EXPECT_THAT(error_of([&] { read_all(path); }),
+              HasSubstr(at + dir_ +
+                        "/m-1.textproto: weights of variant 'paper', the controller "
+                        "is 'neuro_ff'"));
+  write("m-1.textproto", "variant: \"neuro_ff\"\nmodel_inputs: 7\n");
+  EXPECT_THAT(error_of([&] { read_all(path); }), HasSubstr("a model of 7 inputs"));
+  std::string text = format_weights(learned, 1, "t");
+  text.replace(text.find("input_gain: "), std::string("input_gain: ").size(), "input_gain: 9");
+  write("m-1.textproto", text);
+  EXPECT_THAT(error_of([&] { read_all(path); }), HasSubstr("outside [gain_min, gain_max]"));
+}
+
 }  // namespace
 }  // namespace armloop::controller

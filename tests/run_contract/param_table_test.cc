@@ -338,7 +338,9 @@ TEST(ParamTableTest, TheNeuroFfDefaultsAndBoundsAreTheParams) {
       EXPECT_TRUE(valid(n, std::nextafter(b.value, toward_inside))) << s.field;
     }
   }
-  EXPECT_EQ(std::size(controller::params::kNeuroFfNumbers), controller::params::kNeuroFf.count);
+  std::size_t doubles = 0;
+  for (const ParamSpec& s : controller::params::kNeuroFf) doubles += s.type == PT::kDouble;
+  EXPECT_EQ(std::size(controller::params::kNeuroFfNumbers), doubles);
 }
 
 // The neuro-PID's numbers default to the variant's preset: the table's value is the paper's, its
