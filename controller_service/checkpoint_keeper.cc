@@ -1,6 +1,5 @@
 #include "controller_service/checkpoint_keeper.h"
 
-#include "controller_service/neuro_pid.h"
 #include "controller_service/weights_io.h"
 
 namespace armloop::controller {
@@ -26,9 +25,7 @@ const msg::JointCheckpoint& CheckpointKeeper::final_snapshot(const JointControll
                                                              std::uint64_t steps,
                                                              const std::string& scenario) {
   snapshot(controller, steps);
-  if (const auto* pid = dynamic_cast<const NeuroPid*>(&controller)) {
-    snapshot_.checkpoint_text(format_weights(*pid, snapshot_.joint(), scenario));
-  }
+  snapshot_.checkpoint_text(format_controller_weights(controller, snapshot_.joint(), scenario));
   return snapshot_;
 }
 

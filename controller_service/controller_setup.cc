@@ -75,15 +75,13 @@ std::string save_controller_weights(const std::string& scenario_name, const Cont
                                     int joint, const JointController& c,
                                     const std::string& run_dir) {
   if (spec.save_weights.empty()) return "";
-  const auto* pid = dynamic_cast<const NeuroPid*>(&c);
-  const auto* ff = dynamic_cast<const NeuroFf*>(&c);
-  if (pid == nullptr && ff == nullptr) {
+  const std::string text = format_controller_weights(c, joint + 1, scenario_name);
+  if (text.empty()) {
     throw InputError("joint " + std::to_string(joint + 1) +
                      ": save_weights is only meaningful for neuro_pid and neuro_ff");
   }
   const std::string target = weights_target(spec, run_dir);
-  write_weights_text(target, pid != nullptr ? format_weights(*pid, joint + 1, scenario_name)
-                                            : format_weights(*ff, joint + 1, scenario_name));
+  write_weights_text(target, text);
   return target;
 }
 

@@ -62,6 +62,16 @@ std::string print(const record::WeightsCheckpoint& ckpt) {
 
 }  // namespace
 
+std::string format_controller_weights(const JointController& c, int joint,
+                                      const std::string& scenario) {
+  if (const auto* pid = dynamic_cast<const NeuroPid*>(&c)) {
+    return format_weights(*pid, joint, scenario);
+  }
+  if (const auto* ff = dynamic_cast<const NeuroFf*>(&c))
+    return format_weights(*ff, joint, scenario);
+  return "";
+}
+
 std::string format_weights(const NeuroFf& ff, int joint, const std::string& scenario) {
   record::WeightsCheckpoint ckpt;
   const AccelerationModel& m = ff.model();

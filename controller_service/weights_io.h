@@ -31,6 +31,11 @@ NeuroPid::Learned parse_weights(const std::string& text, const std::string& path
 std::string format_weights(const NeuroFf& ff, int joint, const std::string& scenario);
 void parse_ff_weights(const std::string& text, const std::string& path, NeuroFf& ff);
 
+// The checkpoint of whichever learning controller `c` is (neuro_pid, neuro_ff); "" for one that
+// learns nothing.
+std::string format_controller_weights(const JointController& c, int joint,
+                                      const std::string& scenario);
+
 // The file's text; throws InputError naming it when it cannot be opened, is not a regular file (a
 // FIFO, a device: refused without blocking) or is larger than kMaxWeightsBytes.
 std::string read_weights_text(const std::string& path);

@@ -201,10 +201,10 @@ set_tests_properties(layering PROPERTIES LABELS "lint" TIMEOUT 300)
 # The distributed run: real processes over Fast DDS on loopback, one domain id per test.
 set(distributed_test bash ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/distributed_test.sh
     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set(identity_nominal nominal nominal-normalized nominal-fixed_pid-w10 nominal-computed_torque)
+set(identity_nominal nominal nominal-normalized nominal-fixed_pid-w10 nominal-computed_torque nominal-neuro_ff)
 set(identity_mismatch mismatch mismatch-normalized mismatch-computed_torque)
-set(identity_payload payload payload-normalized payload-fixed_pid payload-computed_torque)
-set(identity_generalization generalization generalization-normalized)
+set(identity_payload payload payload-normalized payload-fixed_pid payload-computed_torque payload-neuro_ff)
+set(identity_generalization generalization generalization-normalized generalization-neuro_ff)
 set(identity_noisy noisy noisy-normalized noisy-computed_torque)
 set(identity_nlink arm3-payload-normalized arm3-payload-fixed_pid arm6-payload-fixed_pid)
 set(domain 60)
