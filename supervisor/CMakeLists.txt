@@ -39,7 +39,7 @@ armloop_executable(armloop
 target_compile_definitions(armloop PRIVATE
   ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ARMLOOP_INSTALL_DATADIR="${CMAKE_INSTALL_FULL_DATADIR}")
-install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py plot_sweep.py summary_io.py torques_from_record.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
+install(PROGRAMS plot_run.py compare_runs.py ablation_table.py reproduction_table.py plot_sweep.py plot_model.py summary_io.py torques_from_record.py DESTINATION ${CMAKE_INSTALL_DATADIR}/armloop)
 
 # The supervisor as a DDS participant: publishes the scenario and events, records every step.
 armloop_library(supervisor_dds

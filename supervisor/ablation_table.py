@@ -3,7 +3,10 @@
 change against the baseline, the torque total variation as a multiple of the baseline's, and the
 adaptation share. Reads only summary.json (standard library only).
 
-    ablation_table.py BASELINE_DIR LABEL=RUN_DIR [LABEL=RUN_DIR ...]
+    ablation_table.py BASELINE_DIR LABEL=RUN_DIR[,RUN_DIR...] [LABEL=... ...]
+
+A label given several run directories (the seeds of one variant) gets their mean, with the
+range over them in brackets for the RMS.
 """
 import os
 import sys
@@ -24,17 +27,27 @@ def main(argv):
     print("| " + " | ".join(head) + " |")
     print("|" + " --- |" * len(head))
     for arg in argv[2:]:
-        label, path = arg.rsplit("=", 1)
-        joints = load(path)["joints"]
-        if len(joints) != n:
-            fail(f"ablation_table.py: {path}: {len(joints)} joints, baseline has {n}")
+        label, paths = arg.rsplit("=", 1)
+        runs = [load(p)["joints"] for p in paths.split(",")]
+        for path, joints in zip(paths.split(","), runs):
+            if len(joints) != n:
+                fail(f"ablation_table.py: {path}: {len(joints)} joints, baseline has {n}")
+
+        def mean(i, key):
+            return sum(r[i][key] for r in runs) / len(runs)
+
         cells = [label]
-        cells += [f"{1e3 * j['rms_error']:.3f}" for j in joints]
-        cells += [f"{100 * (j['rms_error'] / b['rms_error'] - 1):+.1f} %"
-                  for j, b in zip(joints, base)]
-        cells += [f"{j['torque_total_variation'] / b['torque_total_variation']:.2f}"
-                  for j, b in zip(joints, base)]
-        cells += [f"{j['adaptation_active_fraction']:.2f}" for j in joints]
+        for i in range(n):
+            rms = [1e3 * r[i]["rms_error"] for r in runs]
+            cell = f"{sum(rms) / len(rms):.3f}"
+            if len(runs) > 1:
+                cell += f" [{min(rms):.3f}, {max(rms):.3f}]"
+            cells.append(cell)
+        cells += [f"{100 * (mean(i, 'rms_error') / base[i]['rms_error'] - 1):+.1f} %"
+                  for i in range(n)]
+        cells += [f"{mean(i, 'torque_total_variation') / base[i]['torque_total_variation']:.2f}"
+                  for i in range(n)]
+        cells += [f"{mean(i, 'adaptation_active_fraction'):.2f}" for i in range(n)]
         print("| " + " | ".join(cells) + " |")
 
 

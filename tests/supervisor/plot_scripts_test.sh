@@ -211,6 +211,29 @@ print("sweep.png: 2 keys beside the axes, 6 lines per joint")
 EOF
 is_png "$tmp/sweep/sweep.png" || fail "sweep.png missing or not a PNG"
 
+# plot_model.py: the model's inertia against the plant's (sensitivity.csv), with a baseline run.
+plot_model="$src/supervisor/plot_model.py"
+"$py" - "$tmp/neuro" << 'EOF'
+import os, sys
+run = sys.argv[1]
+with open(os.path.join(run, "sensitivity.csv"), "w") as f:
+    f.write("t,sens_true1,sens_true2\n")
+    for k in range(500):
+        f.write("%.17g,%.17g,%.17g\n" % (k * 0.002, 8e-7 * (1 + k / 500), 4.2e-6))
+EOF
+"$py" "$plot_model" "$tmp/neuro" "$tmp/fixed" "$tmp/model.png" > "$tmp/out.txt" \
+  || fail "plot_model.py failed"
+is_png "$tmp/model.png" || fail "model.png missing or not a PNG"
+grep -qx "$tmp/model.png" "$tmp/out.txt" || fail "model.png path not printed"
+mkdir -p "$tmp/badprobe"
+cp "$tmp/neuro/record.csv" "$tmp/badprobe/"
+printf 't,sens_true1\n0,1e-6\n' > "$tmp/badprobe/sensitivity.csv"  # joint 2's column missing
+rc=0
+"$py" "$plot_model" "$tmp/badprobe" "$tmp/bad-model.png" > /dev/null 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "$tmp/badprobe/sensitivity.csv" "$tmp/err.txt" \
+  || fail "plot_model.py on a bad sensitivity.csv: exit $rc, $(cat "$tmp/err.txt")"
+[[ ! -e $tmp/bad-model.png ]] || fail "plot_model.py wrote a figure from bad input"
+
 # Bad input: a missing column, a non-numeric value, no record.csv at all.
 mkdir -p "$tmp/nocol" "$tmp/nonnum" "$tmp/norecord"
 cut -d, -f3 --complement "$tmp/neuro/record.csv" > "$tmp/nocol/record.csv"
