@@ -1,5 +1,6 @@
 #include "controller_service/checkpoint_keeper.h"
 
+#include "common/errors.h"
 #include "controller_service/weights_io.h"
 
 namespace armloop::controller {
@@ -7,6 +8,12 @@ namespace armloop::controller {
 CheckpointKeeper::CheckpointKeeper(const JointController& controller, int joint,
                                    std::uint64_t run_id, std::uint64_t period_steps)
     : period_steps_(period_steps) {
+  if (controller.state_size() > kCheckpointStateBound) {
+    throw ConfigError("joint " + std::to_string(joint) + ": " + controller.name() + "'s state is " +
+                      std::to_string(controller.state_size()) + " values, a checkpoint carries " +
+                      std::to_string(kCheckpointStateBound) +
+                      " (neuro_ff on an arm of more than 13 joints: option inputs own)");
+  }
   // Sized once: the periodic snapshots copy into it without allocating.
   snapshot_.state().resize(controller.state_size());
   snapshot_.controller(controller.name().substr(0, 32));

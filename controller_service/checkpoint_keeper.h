@@ -19,11 +19,15 @@
 
 namespace armloop::controller {
 
+// The most doubles a checkpoint carries: idl/armloop.idl's JointCheckpoint.state bound.
+inline constexpr std::size_t kCheckpointStateBound = 1024;
+
 class CheckpointKeeper {
  public:
   // Joint `joint`'s (1-based) checkpoints of run `run_id`, for `controller` (its name, cut to the
   // 32 characters of JointCheckpoint.controller, and its state size, allocated here once), one
-  // every `period_steps` (RunBasics::checkpoint_period_steps, ≥ 1) answered steps.
+  // every `period_steps` (RunBasics::checkpoint_period_steps, ≥ 1) answered steps. Throws
+  // ConfigError if the controller's state is larger than a checkpoint carries.
   CheckpointKeeper(const JointController& controller, int joint, std::uint64_t run_id,
                    std::uint64_t period_steps);
 

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "common/errors.h"
+#include "controller_service/neuro_ff.h"
 #include "controller_service/neuro_pid.h"
 #include "controller_service/pid_gains.h"
 #include "controller_service/weights_io.h"
@@ -114,6 +116,26 @@ TEST(CheckpointKeeperTest, ACheckpointIsDueEveryPeriodOfAnsweredSteps) {
   const CheckpointKeeper every(c, kJoint, kRun, 1);
   EXPECT_TRUE(every.due(1));
   EXPECT_TRUE(every.due(2));
+}
+
+// A state larger than the sample's bound (neuro_ff on 14 joints: a hidden layer of 16 x 60
+// weights) is refused when the controller starts, naming the sizes, not lost at its first write.
+TEST(CheckpointKeeperTest, AStateLargerThanACheckpointCarriesIsRefusedAtTheStart) {
+  NeuroFfParams p;
+  p.gains = triple_pole_gains(1.0, 10.0, 0.002);
+  p.joint_count = 14;
+  const NeuroFf big(p);
+  ASSERT_GT(big.state_size(), kCheckpointStateBound);
+  try {
+    CheckpointKeeper keeper(big, kJoint, kRun, 250);
+    FAIL() << "accepted " << big.state_size() << " values";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("a checkpoint carries 1024"), std::string::npos)
+        << e.what();
+  }
+  p.inputs = FeedforwardInputs::kOwnReference;  // the way out the message names
+  const NeuroFf own(p);
+  EXPECT_NO_THROW(CheckpointKeeper(own, kJoint, kRun, 250));
 }
 
 TEST(CheckpointKeeperTest, TheNameIsCutToTheSamples32Characters) {
