@@ -139,6 +139,8 @@ void apply_ff_options(const pb::NeuroFf& m, NeuroFfParams& q) {
                                                 : FeedforwardInputs::kOwnReference;
     } else if (key == "feedforward") {
       q.feedforward = pick(key, value, "on", "off");
+    } else if (key == "feedback") {
+      q.adaptive_feedback = !pick(key, value, "fixed", "adaptive");
     } else {
       throw ConfigError("unknown option '" + key + "' (" + keys_of(params::kNeuroFfOption) + ")");
     }
@@ -316,7 +318,7 @@ std::string ControllerSpec::label() const {
     case Kind::kComputedTorque:
       return "computed_torque";
     case Kind::kNeuroFf:
-      return "neuro_ff";
+      return ff.adaptive_feedback ? "neuro_ff/adaptive" : "neuro_ff";
   }
   return "?";
 }

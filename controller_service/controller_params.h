@@ -211,6 +211,9 @@ inline constexpr ParamSpec kNeuroFfOptionSpecs[] = {
      "the references of every joint at the model's input, or only its own", "", "", "all or own"},
     {"feedforward", PT::kString, dflt_str("on"), kNoBound, kNoBound, "",
      "the model's torque added to the PID's, or not (the model still learns)", "", "", "on or off"},
+    {"feedback", PT::kString, dflt_str("fixed"), kNoBound, kNoBound, "",
+     "the PID of eq. 3 with fixed gains, or the normalized neuro-PID adapting them (eq. 16)", "",
+     "eq. 16", "fixed or adaptive"},
 };
 inline constexpr ParamTable kNeuroFfOption =
     contract::map_key_table("armloop.scenario.NeuroFf", "option",

@@ -28,12 +28,24 @@ double limited(double u, const std::optional<double>& limit) {
   return limit ? std::clamp(u, -*limit, *limit) : u;
 }
 
+// The normalized neuro-PID from neuro_ff's gains, for the adaptive feedback.
+NeuroPidParams adaptive_params(const NeuroFfParams& p) {
+  NeuroPidParams q = NeuroPidParams::normalized();
+  q.initial_gains = p.gains;
+  q.nominal_inertia = p.nominal_inertia;
+  q.dt = p.dt;
+  q.torque_limit = p.torque_limit;
+  q.seed = p.seed;
+  return q;
+}
+
 }  // namespace
 
 NeuroFf::NeuroFf(const NeuroFfParams& params)
     : params_(params),
       model_(model_config(params)),
       torque_unit_(params.nominal_inertia * params.accel_scale) {
+  if (params_.adaptive_feedback) adaptive_.emplace(adaptive_params(params_));
   x_ = AccelerationModel::Features::Zero(params_.features());
   x_prev_ = x_;
 }
@@ -96,8 +108,19 @@ JointOutput NeuroFf::step(const JointInput& in) {
   }
   // 2-3. Feed-forward on the reference, the PID on ε, limited together.
   const double u_ff = feedforward(in);
-  pid_.advance(in.q - in.q_d);
-  const double u_pid = pid_.saturate(params_.gains, params_.torque_limit, u_ff);
+  double u_pid = 0.0;
+  if (adaptive_) {
+    const JointOutput fb = adaptive_->step(in);
+    u_pid = fb.u;
+    out.k1 = fb.k1;
+    out.k2 = fb.k2;
+    out.k3 = fb.k3;
+    out.adaptation_active = fb.adaptation_active;
+    out.command_error = fb.command_error;
+  } else {
+    pid_.advance(in.q - in.q_d);
+    u_pid = pid_.saturate(params_.gains, params_.torque_limit, u_ff);
+  }
   const double u = limited(u_pid + u_ff, params_.torque_limit);
   // 4. The model's prediction at the measured state, for the record and the next step.
   features(in, true, x_prev_);
@@ -120,7 +143,11 @@ void NeuroFf::align(const JointInput& in, double u_now) {
     return;
   }
   const double u_ff = feedforward(in);
-  pid_.align(in.q - in.q_d, params_.gains, u_now - u_ff);
+  if (adaptive_) {
+    adaptive_->align(in, u_now - u_ff);
+  } else {
+    pid_.align(in.q - in.q_d, params_.gains, u_now - u_ff);
+  }
   has_prev_ = false;  // the transition from the checkpoint's step is not this one
   last_u_ = u_now;
 }

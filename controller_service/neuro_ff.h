@@ -9,7 +9,8 @@
 //   2. u_ff(k) = J (q̈_d(k) − f(x_d(k))) / g, x_d: x with the joint's own q, q̇ replaced by the
 //      reference's — the model â = f + g u solved for the reference acceleration;
 //   3. u(k) = PID(ε(k)) + u_ff(k), limited to the torque limit (the PID stops integrating beyond
-//      it);
+//      it); with adaptive feedback, the normalized neuro-PID's u(k) (eqs. 3-18, its gains adapting
+//      from the same K0) instead of the fixed PID's;
 //   4. q̂(k+1) = q + q̇ dt + ½ dt² â(k) and ∂q̂(k+1)/∂u(k) = ½ dt² g / J for the record.
 // NaN/Inf guard: a non-finite measurement or reference repeats the last torque and changes no
 // state; a learning update with a non-finite entry is discarded; a non-finite feed-forward is
@@ -17,10 +18,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
 #include "controller_service/acceleration_model.h"
 #include "controller_service/joint_controller.h"
 #include "controller_service/neuro_ff_params.h"
+#include "controller_service/neuro_pid.h"
 #include "controller_service/pid_law.h"
 #include "controller_service/state_archive.h"
 
@@ -32,8 +35,12 @@ class NeuroFf final : public StatefulController<NeuroFf> {
   explicit NeuroFf(const NeuroFfParams& params);
 
   JointOutput step(const JointInput& in) override;
-  std::string name() const override { return "neuro_ff"; }
-  std::uint64_t guard_events() const override { return guard_events_; }
+  std::string name() const override {
+    return params_.adaptive_feedback ? "neuro_ff/adaptive" : "neuro_ff";
+  }
+  std::uint64_t guard_events() const override {
+    return guard_events_ + (adaptive_ ? adaptive_->guard_events() : 0);
+  }
   void align(const JointInput& in, double u_now) override;
 
   const AccelerationModel& model() const { return model_; }
@@ -50,6 +57,7 @@ class NeuroFf final : public StatefulController<NeuroFf> {
   static void visit_state(Self& s, A& a) {
     AccelerationModel::visit_state(s.model_, a);
     PidLaw::visit_state(s.pid_, a);
+    if (s.adaptive_) a(*s.adaptive_);
     a(s.x_prev_);
     a(s.u_prev_);
     a(s.qdot_prev_);
@@ -68,6 +76,7 @@ class NeuroFf final : public StatefulController<NeuroFf> {
   AccelerationModel model_;
   double torque_unit_;  // J · accel_scale [N·m]: one normalized torque unit
   PidLaw pid_;
+  std::optional<NeuroPid> adaptive_;  // the adaptive feedback, when chosen (instead of pid_)
 
   AccelerationModel::Features x_, x_prev_;  // x(k), x(k−1)
   double u_prev_ = 0.0;                     // u(k−1), normalized

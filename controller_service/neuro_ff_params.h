@@ -31,6 +31,9 @@ struct NeuroFfParams {
   bool learn_gain = true;    // option "input_gain": learned | nominal
   FeedforwardInputs inputs = FeedforwardInputs::kAllReferences;  // option "inputs"
   bool feedforward = true;  // option "feedforward": on | off (the model learns, u is the PID's)
+  // option "feedback": fixed (the PID of eq. 3 with `gains`) | adaptive (the normalized neuro-PID
+  // from `gains`: its gain adaptation, eq. 16, with its own model, beside the feed-forward).
+  bool adaptive_feedback = false;
 
   // The model's constants; their defaults are AccelerationModel::Config's (one place).
   double mu_output = kModelDefaults.mu_output;  // μ_f: NLMS step of f's output layer and of g

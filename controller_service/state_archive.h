@@ -30,6 +30,8 @@ class StateCounter {
   void operator()(const std::array<double, N>&) {
     n_ += N;
   }
+  // A controller inside another (neuro_ff's adaptive feedback): its whole state, in place.
+  void operator()(const JointController& c) { n_ += c.state_size(); }
   std::size_t size() const { return n_; }
 
  private:
@@ -50,6 +52,10 @@ class StateSaver {
   void operator()(const std::array<double, N>& a) {
     for (double x : a) *p_++ = x;
   }
+  void operator()(const JointController& c) {
+    c.save_state(p_);
+    p_ += c.state_size();
+  }
 
  private:
   double* p_;
@@ -68,6 +74,11 @@ class StateLoader {
   template <std::size_t N>
   void operator()(std::array<double, N>& a) {
     for (double& x : a) x = *p_++;
+  }
+  // The outer restore_state has checked every value; the size is the controller's own.
+  void operator()(JointController& c) {
+    c.restore_state(p_, c.state_size());
+    p_ += c.state_size();
   }
 
  private:

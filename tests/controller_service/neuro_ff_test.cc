@@ -48,6 +48,16 @@ struct Signals {
   }
 };
 
+// Joint 2 near a 3 rad/s sinusoid (a small wiggle off it), joint 1 still: step k of `c`.
+JointOutput drive_sine(JointController& c, Signals& s, std::uint64_t k) {
+  const double t = static_cast<double>(k) * kDt;
+  s.arm.q_d << 0.0, std::sin(3 * t);
+  s.arm.qdot_d << 0.0, 3 * std::cos(3 * t);
+  s.arm.qddot_d << 0.0, -9 * std::sin(3 * t);
+  return c.step(s.input(k, std::sin(3 * t) + 0.002 * std::cos(5 * t), 3 * std::cos(3 * t),
+                        std::sin(3 * (t + kDt))));
+}
+
 std::vector<double> state_of(const JointController& c) {
   std::vector<double> s(c.state_size());
   c.save_state(s.data());
@@ -125,14 +135,7 @@ TEST(NeuroFfTest, ItsTorqueStaysWithinTheLimit) {
 TEST(NeuroFfTest, ACheckpointResumesBitForBit) {
   NeuroFf a(params());
   Signals s;
-  const auto drive = [&](JointController& c, std::uint64_t k) {
-    const double t = static_cast<double>(k) * kDt;
-    s.arm.q_d << 0.0, std::sin(3 * t);
-    s.arm.qdot_d << 0.0, 3 * std::cos(3 * t);
-    s.arm.qddot_d << 0.0, -9 * std::sin(3 * t);
-    return c.step(
-        s.input(k, std::sin(3 * t) + 0.002, 3 * std::cos(3 * t), std::sin(3 * (t + kDt))));
-  };
+  const auto drive = [&](JointController& c, std::uint64_t k) { return drive_sine(c, s, k); };
   for (std::uint64_t k = 0; k < 300; ++k) drive(a, k);
   NeuroFf b(params());
   const std::vector<double> snap = state_of(a);
@@ -188,6 +191,33 @@ TEST(NeuroFfTest, OnAJointHeavierThanNominalWithGravityItTracksFarBetterThanTheP
   EXPECT_LT(gain, 0.9) << gain;
   EXPECT_GT(gain, 0.5) << gain;
   EXPECT_EQ(ff.guard_events(), 0u);
+}
+
+// With adaptive feedback the normalized neuro-PID's u replaces the fixed PID's: its gains move,
+// and its whole state (weights, gains, delay lines) is inside neuro_ff's, so that a checkpoint
+// resumes both bit for bit.
+TEST(NeuroFfTest, AdaptiveFeedbackAdaptsTheGainsAndResumesBitForBit) {
+  NeuroFfParams p = params();
+  p.adaptive_feedback = true;
+  NeuroFf a(p);
+  EXPECT_EQ(a.name(), "neuro_ff/adaptive");
+  NeuroPidParams inner = NeuroPidParams::normalized();
+  inner.initial_gains = p.gains;
+  inner.nominal_inertia = p.nominal_inertia;
+  EXPECT_EQ(a.state_size(), NeuroFf(params()).state_size() + NeuroPid(inner).state_size());
+  Signals s;
+  JointOutput last;
+  const auto drive = [&](JointController& c, std::uint64_t k) { return drive_sine(c, s, k); };
+  for (std::uint64_t k = 0; k < 300; ++k) last = drive(a, k);
+  EXPECT_NE(last.k1, p.gains[0]);  // adapted
+  NeuroFf b(p);
+  const std::vector<double> snap = state_of(a);
+  ASSERT_TRUE(b.restore_state(snap.data(), snap.size()));
+  for (std::uint64_t k = 300; k < 400; ++k) {
+    const JointOutput oa = drive(a, k), ob = drive(b, k);
+    ASSERT_EQ(oa.u, ob.u) << k;
+    ASSERT_EQ(oa.k1, ob.k1) << k;
+  }
 }
 
 TEST(NeuroFfTest, RefusesBadParameters) {
