@@ -12,7 +12,7 @@ CheckpointKeeper::CheckpointKeeper(const JointController& controller, int joint,
     throw ConfigError("joint " + std::to_string(joint) + ": " + controller.name() + "'s state is " +
                       std::to_string(controller.state_size()) + " values, a checkpoint carries " +
                       std::to_string(kCheckpointStateBound) +
-                      " (neuro_ff on an arm of more than 13 joints: option inputs own)");
+                      " (neuro_ff with every joint's reference on a long arm: option inputs own)");
   }
   // Sized once: the periodic snapshots copy into it without allocating.
   snapshot_.state().resize(controller.state_size());

@@ -100,8 +100,9 @@ JointOutput NeuroFf::step(const JointInput& in) {
     out.u = last_u_;
     return out;
   }
-  // 1. The last step's transition, now that its outcome q̇(k) is measured.
-  if (has_prev_) {
+  // 1. The last step's transition, now that its outcome q̇(k) is measured: only if it is one step
+  // (a state skipped or refused in between would make a two-step difference).
+  if (has_prev_ && in.step == step_prev_ + 1) {
     out.model_error = in.q - q_hat_prev_;
     const double a = (in.qdot - qdot_prev_) / (params_.dt * params_.accel_scale);
     if (!model_.learn(x_prev_, u_prev_, a)) ++guard_events_;
@@ -110,7 +111,7 @@ JointOutput NeuroFf::step(const JointInput& in) {
   const double u_ff = feedforward(in);
   double u_pid = 0.0;
   if (adaptive_) {
-    const JointOutput fb = adaptive_->step(in);
+    const JointOutput fb = adaptive_->step_beside(in, u_ff);
     u_pid = fb.u;
     out.k1 = fb.k1;
     out.k2 = fb.k2;
@@ -130,6 +131,7 @@ JointOutput NeuroFf::step(const JointInput& in) {
   out.q_hat_next = in.q + in.qdot * params_.dt + half_dt2 * a_hat;
   out.model_sensitivity = half_dt2 * model_.gain() / params_.nominal_inertia;
   u_prev_ = u_n;
+  step_prev_ = in.step;
   qdot_prev_ = in.qdot;
   q_hat_prev_ = out.q_hat_next;
   has_prev_ = true;

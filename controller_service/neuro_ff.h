@@ -45,6 +45,10 @@ class NeuroFf final : public StatefulController<NeuroFf> {
 
   const AccelerationModel& model() const { return model_; }
   const NeuroFfParams& params() const { return params_; }
+  // The adaptive feedback (feedback adaptive), or null; its learned part goes in the weight
+  // checkpoint beside the model.
+  const NeuroPid* adaptive_feedback() const { return adaptive_ ? &*adaptive_ : nullptr; }
+  NeuroPid* adaptive_feedback() { return adaptive_ ? &*adaptive_ : nullptr; }
   // Starts from a saved model (weights_io.h): false, changing nothing, if it does not fit.
   bool restore_model(const AccelerationModel::HiddenWeights& w1,
                      const AccelerationModel::OutputWeights& w2, double gain) {
@@ -60,6 +64,7 @@ class NeuroFf final : public StatefulController<NeuroFf> {
     if (s.adaptive_) a(*s.adaptive_);
     a(s.x_prev_);
     a(s.u_prev_);
+    a(s.step_prev_);
     a(s.qdot_prev_);
     a(s.q_hat_prev_);
     a(s.has_prev_);
@@ -80,6 +85,7 @@ class NeuroFf final : public StatefulController<NeuroFf> {
 
   AccelerationModel::Features x_, x_prev_;  // x(k), x(k−1)
   double u_prev_ = 0.0;                     // u(k−1), normalized
+  std::uint64_t step_prev_ = 0;             // k−1
   double qdot_prev_ = 0.0;                  // q̇(k−1) [rad/s]
   double q_hat_prev_ = 0.0;                 // q̂(k), predicted at k−1
   bool has_prev_ = false;

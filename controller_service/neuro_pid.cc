@@ -163,7 +163,7 @@ void NeuroPid::align(const JointInput& in, double u_now) {
   pid_.align(in.q - in.q_d, use_initial ? params_.initial_gains : learned_.gains, u_now);
 }
 
-JointOutput NeuroPid::step(const JointInput& in) {
+JointOutput NeuroPid::step_beside(const JointInput& in, double u_offset) {
   JointOutput out;
   if (!finite(in.q) || !finite(in.qdot) || !finite(in.q_d) || !finite(in.q_d_next)) {
     ++guard_events_;
@@ -181,13 +181,14 @@ JointOutput NeuroPid::step(const JointInput& in) {
   const PidLaw::Regressor& h = pid_.advance(error);
   const bool use_initial = params_.takeover == Takeover::kFixedGains && !adapting_;
   const PidGains& gains = use_initial ? params_.initial_gains : learned_.gains;
-  double u = pid_.saturate(gains, params_.torque_limit);  // h loses its integration if saturated
+  // h loses its integration if the sum is saturated
+  double u = pid_.saturate(gains, params_.torque_limit, u_offset);
   if (!finite(u)) {
     ++guard_events_;
     u = params_.initial_gains.dot(h);
     if (!finite(u)) u = 0.0;
   }
-  history_.set_current_u(u);
+  history_.set_current_u(u + u_offset);  // the torque commanded, this PID's and the other's
 
   // 4. One-step-ahead prediction (4, 8) and control sensitivity (9-11).
   history_.compose(scales_, a_phi_, a_psi_);

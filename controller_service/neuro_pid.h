@@ -47,7 +47,11 @@ class NeuroPid final : public StatefulController<NeuroPid> {
   // Validates (throws ConfigError) and draws the initial weights from params.seed.
   explicit NeuroPid(const NeuroPidParams& params);
 
-  JointOutput step(const JointInput& in) override;
+  JointOutput step(const JointInput& in) override { return step_beside(in, 0.0); }
+  // The same step with a torque `u_offset` added to this PID's by another part (neuro_ff's
+  // feed-forward): the anti-windup limits the sum, and the model's input u(k) is the sum; out.u
+  // is this PID's part. With 0 it is step().
+  JointOutput step_beside(const JointInput& in, double u_offset);
   std::string name() const override { return "neuro_pid/" + params_.variant; }
   std::uint64_t guard_events() const override { return guard_events_; }
   void align(const JointInput& in, double u_now) override;

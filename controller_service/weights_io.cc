@@ -4,6 +4,7 @@
 #include <google/protobuf/text_format.h>
 
 #include <fstream>
+#include <optional>
 
 #include "common/errors.h"
 #include "common/input_file.h"
@@ -60,6 +61,32 @@ std::string print(const record::WeightsCheckpoint& ckpt) {
   return text;
 }
 
+// A neuro-PID's learned part into a checkpoint, and back (the sizes those of `base`).
+void put_learned(const NeuroPid::Learned& l, record::WeightsCheckpoint& ckpt) {
+  ckpt.set_phi_inputs(controller::DelayOrders::kPhiInputs);
+  ckpt.set_psi_inputs(controller::DelayOrders::kPsiInputs);
+  put(l.phi.w1, ckpt.mutable_phi_w1());
+  put(l.phi.w2, ckpt.mutable_phi_w2());
+  put(l.psi.w1, ckpt.mutable_psi_w1());
+  put(l.psi.w2, ckpt.mutable_psi_w2());
+  put(l.gains, ckpt.mutable_gains());
+  put(l.theta, ckpt.mutable_theta());
+}
+
+NeuroPid::Learned get_learned(const record::WeightsCheckpoint& ckpt, NeuroPid::Learned l,
+                              const std::string& path) {
+  get(ckpt.phi_w1(), l.phi.w1, path, "phi_w1");
+  get(ckpt.phi_w2(), l.phi.w2, path, "phi_w2");
+  get(ckpt.psi_w1(), l.psi.w1, path, "psi_w1");
+  get(ckpt.psi_w2(), l.psi.w2, path, "psi_w2");
+  get(ckpt.gains(), l.gains, path, "gains");
+  get(ckpt.theta(), l.theta, path, "theta");
+  if (!l.phi.all_finite() || !l.psi.all_finite() || !l.gains.allFinite()) {
+    throw InputError(path + ": non-finite weights");
+  }
+  return l;
+}
+
 }  // namespace
 
 std::string format_controller_weights(const JointController& c, int joint,
@@ -75,20 +102,21 @@ std::string format_controller_weights(const JointController& c, int joint,
 std::string format_weights(const NeuroFf& ff, int joint, const std::string& scenario) {
   record::WeightsCheckpoint ckpt;
   const AccelerationModel& m = ff.model();
-  ckpt.set_variant("neuro_ff");
+  ckpt.set_variant(ff.name());  // "neuro_ff", or "neuro_ff/adaptive" with its feedback's part
   ckpt.set_joint(static_cast<unsigned>(joint));
   ckpt.set_hidden_units(kFeedforwardHidden);
   ckpt.set_model_inputs(static_cast<unsigned>(m.features()));
   put(m.hidden_weights(), ckpt.mutable_model_w1());
   put(m.output_weights(), ckpt.mutable_model_w2());
   ckpt.set_input_gain(m.gain());
+  if (const NeuroPid* fb = ff.adaptive_feedback()) put_learned(fb->learned(), ckpt);
   ckpt.set_scenario(scenario);
   return print(ckpt);
 }
 
 void parse_ff_weights(const std::string& text, const std::string& path, NeuroFf& ff) {
   const record::WeightsCheckpoint ckpt = parse_checkpoint(text, path);
-  expect_variant(ckpt, "neuro_ff", path);
+  expect_variant(ckpt, ff.name(), path);
   const AccelerationModel& m = ff.model();
   if (ckpt.model_inputs() != static_cast<unsigned>(m.features())) {
     throw InputError(path + ": a model of " + std::to_string(ckpt.model_inputs()) +
@@ -99,26 +127,23 @@ void parse_ff_weights(const std::string& text, const std::string& path, NeuroFf&
   AccelerationModel::OutputWeights w2 = m.output_weights();
   get(ckpt.model_w1(), w1, path, "model_w1");
   get(ckpt.model_w2(), w2, path, "model_w2");
+  // Everything is read before anything is restored: a bad file changes nothing.
+  NeuroPid* fb = ff.adaptive_feedback();
+  std::optional<NeuroPid::Learned> feedback;
+  if (fb != nullptr) feedback = get_learned(ckpt, fb->learned(), path);
   if (!ff.restore_model(w1, w2, ckpt.input_gain())) {
     throw InputError(path + ": non-finite weights, or input_gain " +
                      std::to_string(ckpt.input_gain()) + " outside [gain_min, gain_max]");
   }
+  if (feedback) fb->restore(*feedback);
 }
 
 std::string format_weights(const NeuroPid& pid, int joint, const std::string& scenario) {
   record::WeightsCheckpoint ckpt;
-  const auto& l = pid.learned();
   ckpt.set_variant(pid.params().variant);
   ckpt.set_joint(static_cast<unsigned>(joint));
   ckpt.set_hidden_units(controller::kHiddenUnits);
-  ckpt.set_phi_inputs(controller::DelayOrders::kPhiInputs);
-  ckpt.set_psi_inputs(controller::DelayOrders::kPsiInputs);
-  put(l.phi.w1, ckpt.mutable_phi_w1());
-  put(l.phi.w2, ckpt.mutable_phi_w2());
-  put(l.psi.w1, ckpt.mutable_psi_w1());
-  put(l.psi.w2, ckpt.mutable_psi_w2());
-  put(l.gains, ckpt.mutable_gains());
-  put(l.theta, ckpt.mutable_theta());
+  put_learned(pid.learned(), ckpt);
   ckpt.set_scenario(scenario);
   return print(ckpt);
 }
@@ -146,17 +171,7 @@ NeuroPid::Learned parse_weights(const std::string& text, const std::string& path
                                 const NeuroPid& pid) {
   const record::WeightsCheckpoint ckpt = parse_checkpoint(text, path);
   expect_variant(ckpt, pid.params().variant, path);
-  NeuroPid::Learned l = pid.learned();
-  get(ckpt.phi_w1(), l.phi.w1, path, "phi_w1");
-  get(ckpt.phi_w2(), l.phi.w2, path, "phi_w2");
-  get(ckpt.psi_w1(), l.psi.w1, path, "psi_w1");
-  get(ckpt.psi_w2(), l.psi.w2, path, "psi_w2");
-  get(ckpt.gains(), l.gains, path, "gains");
-  get(ckpt.theta(), l.theta, path, "theta");
-  if (!l.phi.all_finite() || !l.psi.all_finite() || !l.gains.allFinite()) {
-    throw InputError(path + ": non-finite weights");
-  }
-  return l;
+  return get_learned(ckpt, pid.learned(), path);
 }
 
 }  // namespace armloop::controller

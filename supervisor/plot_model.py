@@ -46,7 +46,7 @@ def inertia(np, dt, sensitivity):
 
 def main(argv):
     if len(argv) not in (3, 4) or argv[1] in ("-h", "--help"):
-        print(__doc__.strip().splitlines()[4], file=sys.stderr)
+        print(next(l for l in __doc__.splitlines() if l.startswith("Usage:")), file=sys.stderr)
         sys.exit(0 if len(argv) == 2 and argv[1] in ("-h", "--help") else 2)
     run_dir, out = argv[1], argv[-1]
     baseline_dir = argv[2] if len(argv) == 4 else None
@@ -54,7 +54,12 @@ def main(argv):
         n, data = plot_run.load_record(run_dir)
         events = plot_run.load_events(run_dir)
         probe = load_sensitivity(run_dir, n)
-        base = plot_run.load_record(baseline_dir)[1] if baseline_dir else None
+        base = None
+        if baseline_dir:
+            base_n, base = plot_run.load_record(baseline_dir)
+            if base_n != n:
+                raise plot_run.InputError(f"{baseline_dir}/record.csv: {base_n} joints, "
+                                          f"{run_dir} has {n}")
     except plot_run.InputError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         sys.exit(2)

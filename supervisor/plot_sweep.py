@@ -33,6 +33,9 @@ def main(argv):
                 r[k] = float(r[k])
     except ValueError:
         fail(f"plot_sweep: {path}:{line}: not a number in column {k}")
+    for r in rows:  # no pick time (the scenario's own): one key, not one NaN per row
+        if math.isnan(r["pick_time_s"]):
+            r["pick_time_s"] = None
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -44,7 +47,7 @@ def main(argv):
     # little apart on the payload axis, so that lines which coincide (the pick time does not
     # matter) stay visible as such. The two keys sit beside the axes, off the data.
     controllers = sorted({r["controller"] for r in rows})
-    picks = sorted({r["pick_time_s"] for r in rows}, key=lambda p: (math.isnan(p), p))
+    picks = sorted({r["pick_time_s"] for r in rows}, key=lambda p: (p is None, p or 0.0))
     styles = [("-", "o", 6.5), ("--", "s", 5.0), (":", "^", 5.5), ("-.", "D", 4.0),
               ((0, (5, 1, 1, 1)), "v", 5.5)]
     payloads = sorted({r["payload_kg"] for r in rows})
@@ -56,7 +59,8 @@ def main(argv):
     for r in rows:
         groups.setdefault((r["controller"], r["pick_time_s"]), []).append(r)
     for ax, j in zip(axes[:, 0], joints):
-        for (controller, pick), rs in sorted(groups.items()):
+        for (controller, pick), rs in sorted(groups.items(),
+                                         key=lambda g: (g[0][0], g[0][1] is None, g[0][1] or 0.0)):
             rs = sorted(rs, key=lambda r: r["payload_kg"])
             c = controllers.index(controller)
             p = picks.index(pick)
@@ -74,7 +78,7 @@ def main(argv):
                        for c, name in enumerate(controllers)]
     pick_keys = [Line2D([], [], color="0.3", linestyle=styles[p % len(styles)][0],
                         marker=styles[p % len(styles)][1], markerfacecolor="none" if p else "0.3",
-                        label="no pick" if math.isnan(pick) else f"pick at {pick:g} s")
+                        label="the scenario's pick" if pick is None else f"pick at {pick:g} s")
                  for p, pick in enumerate(picks)]
     fig.suptitle("armloop sweep: RMS tracking error over the payload")
     fig.tight_layout(rect=(0, 0, 0.72, 1))

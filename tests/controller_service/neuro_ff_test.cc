@@ -220,6 +220,29 @@ TEST(NeuroFfTest, AdaptiveFeedbackAdaptsTheGainsAndResumesBitForBit) {
   }
 }
 
+// The model learns only from a transition of one step: after a skipped state (a free run's lost
+// sample) or a refused measurement, the next state is not differenced with an older one.
+TEST(NeuroFfTest, ASkippedStateIsNotLearnedFrom) {
+  NeuroFf a(params()), b(params());
+  Signals s;
+  for (std::uint64_t k = 0; k < 100; ++k) {
+    drive_sine(a, s, k);
+    drive_sine(b, s, k);
+  }
+  ASSERT_EQ(state_of(a), state_of(b));
+  const JointOutput gap = drive_sine(a, s, 101);  // state 100 never came
+  EXPECT_TRUE(std::isnan(gap.model_error));
+  b.step(s.input(100, std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));  // refused
+  const JointOutput after_guard = drive_sine(b, s, 101);
+  EXPECT_TRUE(std::isnan(after_guard.model_error));
+  // Neither learned across the gap: their models are the one of step 99.
+  NeuroFf c(params());
+  for (std::uint64_t k = 0; k < 100; ++k) drive_sine(c, s, k);
+  EXPECT_EQ(a.model().output_weights(), c.model().output_weights());
+  EXPECT_EQ(b.model().output_weights(), c.model().output_weights());
+  EXPECT_FALSE(std::isnan(drive_sine(a, s, 102).model_error));  // and learn again after
+}
+
 TEST(NeuroFfTest, RefusesBadParameters) {
   NeuroFfParams p = params();
   p.mu_output = 2.0;

@@ -84,5 +84,22 @@ TEST(PidLawTest, SaturateKeepsAnIntegrationThatPullsBackTowardsTheLimit) {
   EXPECT_DOUBLE_EQ(unlimited.saturate(k, std::nullopt), -110.0);  // no limit: eq. 3 as is
 }
 
+// With a feed-forward beside it (neuro_ff), the limit is on the sum: the same PID torque is
+// within the limit alone and beyond it with the offset, and only then stops integrating.
+TEST(PidLawTest, SaturateLimitsTheSumWithAnOffset) {
+  const PidGains k(-100.0, -10.0, 0.0);
+  PidLaw alone, beside;
+  alone.advance(0.2);  // u = -20 - 2 = -22
+  beside.advance(0.2);
+  EXPECT_DOUBLE_EQ(alone.saturate(k, 50.0, 0.0), -22.0);     // within 50: integrated
+  EXPECT_DOUBLE_EQ(beside.saturate(k, 50.0, -40.0), -20.0);  // -62 beyond 50: not integrated
+  EXPECT_DOUBLE_EQ(alone.error_sum(), 0.2);
+  EXPECT_DOUBLE_EQ(beside.error_sum(), 0.0);
+  PidLaw pulled;
+  pulled.advance(0.2);  // the offset +40 takes the sum to 18: within, integrated
+  EXPECT_DOUBLE_EQ(pulled.saturate(k, 50.0, 40.0), -22.0);
+  EXPECT_DOUBLE_EQ(pulled.error_sum(), 0.2);
+}
+
 }  // namespace
 }  // namespace armloop::controller

@@ -157,6 +157,40 @@ TEST_F(WeightsIoTest, ANeuroFfModelIsSavedAndStartedFromWhole) {
                         "is 'neuro_ff'"));
   write("m-1.textproto", "variant: \"neuro_ff\"\nmodel_inputs: 7\n");
   EXPECT_THAT(error_of([&] { read_all(path); }), HasSubstr("a model of 7 inputs"));
+  // With adaptive feedback the neuro-PID's learned gains and weights travel beside the model.
+  {
+    auto adaptive_spec = fresh;
+    adaptive_spec.ff.adaptive_feedback = true;
+    auto adaptive = build_controller(b, adaptive_spec, 1);
+    for (std::uint64_t k = 0; k < 50; ++k) {
+      arm.q_d[1] = 0.01 * static_cast<double>(k);
+      JointInput in;
+      in.step = k;
+      in.q = arm.q_d[1] + 0.001;
+      in.qdot = 4.0;
+      in.q_d = arm.q_d[1];
+      in.q_d_next = arm.q_d[1] + 0.01;
+      in.arm = &arm;
+      adaptive->step(in);
+    }
+    const auto& ad = dynamic_cast<const NeuroFf&>(*adaptive);
+    ASSERT_NE(ad.adaptive_feedback()->learned().gains, adaptive_spec.ff.gains);
+    const std::string ad_text = format_weights(ad, 2, "t");
+    EXPECT_NE(ad_text.find("variant: \"neuro_ff/adaptive\""), std::string::npos);
+    auto again = build_controller(b, adaptive_spec, 1);
+    auto& resumed_ad = dynamic_cast<NeuroFf&>(*again);
+    parse_ff_weights(ad_text, "m.textproto", resumed_ad);
+    EXPECT_EQ(resumed_ad.adaptive_feedback()->learned().gains,
+              ad.adaptive_feedback()->learned().gains);
+    EXPECT_EQ(resumed_ad.adaptive_feedback()->learned().phi.w1,
+              ad.adaptive_feedback()->learned().phi.w1);
+    EXPECT_EQ(resumed_ad.model().gain(), ad.model().gain());
+    // A fixed-feedback checkpoint does not fit an adaptive controller (its gains are not in it).
+    EXPECT_THAT(
+        error_of([&] { parse_ff_weights(format_weights(learned, 2, "t"), "m", resumed_ad); }),
+        HasSubstr("weights of variant 'neuro_ff', the controller is 'neuro_ff/adaptive'"));
+  }
+
   std::string text = format_weights(learned, 1, "t");
   text.replace(text.find("input_gain: "), std::string("input_gain: ").size(), "input_gain: 9");
   write("m-1.textproto", text);

@@ -167,18 +167,22 @@ for c in checked:
 EOF
 
 # sweep.png: the keys beside the axes, off the data; every (controller, pick time) a line.
-"$py" - "$tmp/sweep" << 'EOF'
+# Also a sweep without pick times (the scenario's own: nan in sweep.csv): one key, one line per
+# controller, no offset on the mass axis.
+for picks in "1.0 2.0 3.0" nan; do
+  dir=$tmp/sweep-${picks%% *}
+  "$py" - "$dir" $picks << 'EOF'
 import csv, os, sys
 os.makedirs(sys.argv[1], exist_ok=True)
 with open(os.path.join(sys.argv[1], "sweep.csv"), "w") as f:
     w = csv.writer(f)
     w.writerow(["controller", "payload_kg", "pick_time_s", "rms1", "rms2"])
     for c, base in (("neuro_pid/normalized", 1e-3), ("fixed_pid", 3e-3)):
-        for pick in (1.0, 2.0, 3.0):
+        for pick in sys.argv[2:]:
             for m in (0, 4, 8, 16):
                 w.writerow([c, m, pick, base * (1 + m / 16), base * (1 + m / 20)])
 EOF
-"$py" - "$src/supervisor" "$tmp/sweep" << 'EOF' || fail "sweep.png layout: see above"
+  "$py" - "$src/supervisor" "$dir" $picks << 'EOF' || fail "sweep.png layout ($picks): see above"
 import sys
 sys.path.insert(0, sys.argv[1])
 import matplotlib
@@ -206,10 +210,15 @@ assert len(legends) == 2, legends
 for box in legends:
     assert not any(box.overlaps(a) for a in axes), f"a key covers the data: {box}"
 assert not legends[0].overlaps(legends[1]), "the two keys overlap"
-assert all(len(ax.lines) == 6 for ax in fig.axes), [len(ax.lines) for ax in fig.axes]
-print("sweep.png: 2 keys beside the axes, 6 lines per joint")
+picks = len(sys.argv) - 3
+assert all(len(ax.lines) == 2 * picks for ax in fig.axes), [len(ax.lines) for ax in fig.axes]
+assert len(fig.legends[1].get_texts()) == picks, [t.get_text() for t in fig.legends[1].get_texts()]
+if picks == 1:
+    assert all(list(line.get_xdata()) == [0, 4, 8, 16] for ax in fig.axes for line in ax.lines)
+print("sweep.png (%d pick times): 2 keys beside the axes, %d lines per joint" % (picks, 2 * picks))
 EOF
-is_png "$tmp/sweep/sweep.png" || fail "sweep.png missing or not a PNG"
+  is_png "$dir/sweep.png" || fail "sweep.png missing or not a PNG"
+done
 
 # plot_model.py: the model's inertia against the plant's (sensitivity.csv), with a baseline run.
 plot_model="$src/supervisor/plot_model.py"
@@ -233,6 +242,14 @@ rc=0
 [[ $rc -eq 2 ]] && grep -q "$tmp/badprobe/sensitivity.csv" "$tmp/err.txt" \
   || fail "plot_model.py on a bad sensitivity.csv: exit $rc, $(cat "$tmp/err.txt")"
 [[ ! -e $tmp/bad-model.png ]] || fail "plot_model.py wrote a figure from bad input"
+rc=0
+"$py" "$plot_model" "$tmp/neuro" "$tmp/three" "$tmp/bad-model.png" > /dev/null 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "$tmp/three/record.csv: 3 joints" "$tmp/err.txt" \
+  || fail "plot_model.py with a baseline of other joints: exit $rc, $(cat "$tmp/err.txt")"
+rc=0
+"$py" "$plot_model" > /dev/null 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "^Usage: plot_model.py" "$tmp/err.txt" \
+  || fail "plot_model.py without arguments: exit $rc, $(cat "$tmp/err.txt")"
 
 # Bad input: a missing column, a non-numeric value, no record.csv at all.
 mkdir -p "$tmp/nocol" "$tmp/nonnum" "$tmp/norecord"
