@@ -157,10 +157,11 @@ class JointResolver {
   ControllerSpec resolve(const pb::JointController& c) const {
     ControllerSpec spec;
     spec.torque_limit = b_.torque_limit;
+    spec.entry = ci_;
     switch (c.kind_case()) {
       case pb::JointController::kFixedPid:
         spec.kind = ControllerSpec::Kind::kFixedPid;
-        spec.gains = gains_of(c.fixed_pid().gains(), p_ + ".fixed_pid.gains").first;
+        spec.gains = gains_of(c.fixed_pid().gains(), p_ + ".fixed_pid.gains", spec).first;
         break;
       case pb::JointController::kComputedTorque: {
         spec.kind = ControllerSpec::Kind::kComputedTorque;
@@ -190,14 +191,20 @@ class JointResolver {
   }
 
   // K1..K3 by a triple pole at ω on the nominal inertia (pid_gains.h), each overridable.
-  std::pair<PidGains, double> gains_of(const pb::PidGains& g, const std::string& gp) const {
+  // The design goes into spec.design.
+  std::pair<PidGains, double> gains_of(const pb::PidGains& g, const std::string& gp,
+                                       ControllerSpec& spec) const {
     const ParamReader rd = reader(g, gp);
     const double omega = rd.read<double>(kOmega);
     const double inertia = rd.get<double>(kInertia).value_or(b_.nominal_inertia[j_]);
     rd.check(kInertia, inertia);  // the file's, or the computed default
     PidGains k = triple_pole_gains(inertia, omega, b_.dt());
+    spec.design = {inertia, omega, false};
     for (int i = 0; i < 3; ++i) {
-      if (const auto ki = rd.read_optional<double>(*kGain[i])) k[i] = *ki;
+      if (const auto ki = rd.read_optional<double>(*kGain[i])) {
+        k[i] = *ki;
+        spec.design.overridden = true;
+      }
     }
     r_.check(k.allFinite(), s_, "controller", gp, "gains must be finite", ci_);
     return {k, inertia};
@@ -216,7 +223,7 @@ class JointResolver {
       rd.fail(kVariant, "unknown variant '" + variant + "' (paper or normalized)");
     }
     NeuroPidParams& q = spec.neuro;
-    const auto [k0, inertia] = gains_of(np.initial_gains(), np_path + ".initial_gains");
+    const auto [k0, inertia] = gains_of(np.initial_gains(), np_path + ".initial_gains", spec);
     q.initial_gains = k0;
     spec.gains = k0;
     q.nominal_inertia = inertia;
@@ -266,7 +273,7 @@ class JointResolver {
     const std::string path = p_ + ".neuro_ff";
     const ParamReader rd = reader(m, path);
     NeuroFfParams& q = spec.ff;
-    const auto [k, inertia] = gains_of(m.gains(), path + ".gains");
+    const auto [k, inertia] = gains_of(m.gains(), path + ".gains", spec);
     q.gains = spec.gains = k;
     q.nominal_inertia = inertia;
     q.dt = b_.dt();

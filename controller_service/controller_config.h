@@ -20,9 +20,19 @@ struct ControllerSpec {
   enum class Kind { kFixedPid, kNeuroPid, kComputedTorque, kNeuroFf };
   Kind kind = Kind::kFixedPid;
   PidGains gains = PidGains::Zero();  // fixed_pid, or neuro's K0
-  NeuroPidParams neuro;               // kNeuroPid
-  NeuroFfParams ff;                   // kNeuroFf
-  double ct_omega = 20.0;             // kComputedTorque
+  // How `gains` were made: a triple pole at `omega` on `inertia` (pid_gains.h), unless the file
+  // set one of K1..K3 itself. The load-time stability check scales omega to find the largest
+  // stable one (supervisor/loop_stability.h). Unused by computed_torque.
+  struct GainDesign {
+    double inertia = 0.0;  // J [kg·m²]
+    double omega = 0.0;    // ω [rad/s]
+    bool overridden = false;
+  };
+  GainDesign design;
+  int entry = -1;          // the index of its `controller` entry in the file (messages name it)
+  NeuroPidParams neuro;    // kNeuroPid
+  NeuroFfParams ff;        // kNeuroFf
+  double ct_omega = 20.0;  // kComputedTorque
   double ct_nominal_payload = 0.0;
   // The scenario's |u| limit [N·m] (RunBasics::torque_limit): the PIDs stop integrating while
   // their torque is beyond it (anti-windup, docs/method.md); none: no limit.

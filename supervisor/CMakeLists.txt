@@ -4,8 +4,8 @@
 # no DDS entities, no threads; the recorder takes the DDS message types as plain values).
 armloop_library(supervisor_core
   SOURCES run_config.cc inprocess_runner.cc metrics.cc record_row.cc record_sink.cc
-          step_recorder.cc fault_report.cc verdict.cc
-  HEADERS run_config.h inprocess_runner.h metrics.h run_record.h record_row.h record_sink.h
+          step_recorder.cc fault_report.cc verdict.cc loop_stability.cc gain_check.cc
+  HEADERS run_config.h loop_stability.h gain_check.h inprocess_runner.h metrics.h run_record.h record_row.h record_sink.h
           step_recorder.h
           fault_report.h expectations.h verdict.h run_timing.h
   PUBLIC_DEPS armloop::controller_config armloop::plant_config armloop::plant_loop

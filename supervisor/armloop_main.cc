@@ -5,6 +5,8 @@
 //   armloop diff RUN_A RUN_B                 identical records, or the first difference, and
 //                                            both verdicts
 //   armloop sweep SPEC                       a grid of in-process runs on all cores
+//   armloop gains SCENARIO                   the PID gains' stability on the arm, the joints'
+//                                            inertias, and scans of ω (docs/method.md)
 //   armloop recover RUN                      the summary of a run whose supervisor was killed
 //                                            (verdict interrupted)
 //   armloop echo TOPIC [--joint J]           the samples of one topic of a running bench
@@ -27,6 +29,8 @@
 #include "common/stop_signal.h"
 #include "controller_service/controller_setup.h"
 #include "controller_service/neuro_pid.h"
+#include "run_contract/scenario_file.h"
+#include "supervisor/gain_check.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/launcher.h"
 #include "supervisor/metrics.h"
@@ -188,6 +192,32 @@ int recover_command(const std::string& dir) {
   return supervisor::verdict_exit_code(r.verdict.status);
 }
 
+// armloop gains SCENARIO: what the load-time gain check sees, and scans of ω over designs.
+int gains_command(const std::string& path, double period, bool scan) {
+  try {
+    const supervisor::RunConfig cfg = supervisor::parse_scenario(
+        contract::read_scenario_text(path), path, std::nullopt,
+        [](scenario::Scenario& s) { s.mutable_gain_check()->set_on_unstable("off"); });
+    const supervisor::GainCheckReport report = supervisor::check_gains(cfg, period);
+    std::vector<supervisor::GainScan> scans;
+    if (scan) {
+      const std::vector<double> scales{0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0,
+                                       1.5,  2.0, 3.0, 4.0, 6.0, 8.0};
+      for (const auto from :
+           {supervisor::DesignInertia::kAsGiven, supervisor::DesignInertia::kDiagonalMax,
+            supervisor::DesignInertia::kEffectiveMin, supervisor::DesignInertia::kEffectiveMax,
+            supervisor::DesignInertia::kEffectiveMaxGravity, supervisor::DesignInertia::kRobust}) {
+        scans.push_back(supervisor::scan_gains(cfg, report, period, from, scales));
+      }
+    }
+    std::fputs(supervisor::format_gain_report(cfg, report, scans).c_str(), stdout);
+    return report.stable() ? cli::kExitOk : cli::kExitFailure;
+  } catch (const ConfigError& e) {
+    std::cerr << "armloop gains: " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -259,6 +289,22 @@ int main(int argc, char** argv) {
   std::string recover_dir;
   recover->add_option("RUN", recover_dir, "Run directory")->required();
 
+  auto* gains = app.add_subcommand(
+      "gains", "The PID gains' discrete-time stability on the scenario's arm, and its inertias");
+  gains->footer(
+      "Exit code: 0 stable, 1 unstable (a run would be refused), 2 a bad scenario. The check "
+      "linearizes the arm along the reference (docs/method.md, \"Gains and the arm's effective "
+      "inertia\").");
+  std::string gains_file;
+  double gains_period = 0.1;
+  bool gains_scan = false;
+  gains->add_option("SCENARIO", gains_file, "Scenario file")->required()->check(CLI::ExistingFile);
+  gains->add_option("--sample-period-s", gains_period, "Linearize the reference this often")
+      ->check(CLI::Range(0.001, 10.0))
+      ->capture_default_str();
+  gains->add_flag("--scan", gains_scan,
+                  "Also scan the triple-pole design over scales of ω on each inertia");
+
   supervisor::MonitorOptions mon;
   std::string echo_topic;
   auto* echo = app.add_subcommand("echo", "Print the samples of one topic of a running bench");
@@ -292,6 +338,7 @@ int main(int argc, char** argv) {
   }
   if (*diff) return diff_command(diff_a, diff_b);
   if (*recover) return recover_command(recover_dir);
+  if (*gains) return gains_command(gains_file, gains_period, gains_scan);
   if (*sweep) return supervisor::sweep_command(sweep_spec, sweep_out, sweep_workers);
   if (*run && mode != "inprocess") {
     if (!out.empty()) {  // before any process starts (the default, runs/<name>: the supervisor's)

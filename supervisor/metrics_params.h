@@ -52,4 +52,17 @@ inline constexpr contract::ParamSpec kJointExpectationSpecs[] = {
 inline constexpr contract::ParamTable kJointExpectation = contract::param_table(
     "armloop.scenario.JointExpectation", "supervisor/run_config.cc", kJointExpectationSpecs);
 
+// The load-time stability check of every joint's PID gains (run_config.cc, loop_stability.h).
+inline constexpr contract::ParamSpec kGainCheckSpecs[] = {
+    {"on_unstable", contract::ParamType::kString, contract::dflt_str("refuse"), contract::kNoBound,
+     contract::kNoBound, "",
+     "refuse: a scenario whose PID gains are unstable at its dt on the arm along the reference "
+     "is refused (exit 2), naming the joint and the largest stable ω; off: not checked (to study "
+     "an unstable design)"},
+    {"sample_period_s", contract::ParamType::kDouble, contract::dflt(0.1), contract::ge(0.001),
+     contract::kNoBound, "s", "the reference is linearized this often over the run"},
+};
+inline constexpr contract::ParamTable kGainCheck = contract::param_table(
+    "armloop.scenario.GainCheck", "supervisor/run_config.cc", kGainCheckSpecs);
+
 }  // namespace armloop::supervisor::params

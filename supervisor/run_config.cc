@@ -1,5 +1,6 @@
 #include "supervisor/run_config.h"
 
+#include "supervisor/gain_check.h"
 #include "supervisor/metrics_params.h"
 
 namespace armloop::supervisor {
@@ -23,6 +24,24 @@ const ParamSpec& kMaxErrorAfterTransient =
 const ParamSpec& kRmsError = params::kJointExpectation["rms_error_rad"];
 const ParamSpec& kMaxAbsTorque = params::kJointExpectation["max_abs_torque_nm"];
 const ParamSpec& kTorqueTv = params::kJointExpectation["torque_total_variation_nm"];
+const ParamSpec& kOnUnstable = params::kGainCheck["on_unstable"];
+const ParamSpec& kGainSamplePeriod = params::kGainCheck["sample_period_s"];
+
+// gain_check { ... }: unstable gains refused at the leading joint's controller entry.
+void check_run_gains(const contract::ScenarioSource& source, const RunConfig& cfg) {
+  const pb::Scenario& s = source.proto();
+  const ParamReader rd(source.check(), s.gain_check(), "gain_check",
+                       {s.duration_s(), cfg.joint_count()});
+  const std::string mode = rd.read<std::string>(kOnUnstable);
+  if (mode == "off") return;
+  if (mode != "refuse") rd.fail(kOnUnstable, "unknown value '" + mode + "' (refuse or off)");
+  const GainCheckReport report = check_gains(cfg, rd.read<double>(kGainSamplePeriod));
+  if (report.stable()) return;
+  const ControllerSpec& lead =
+      cfg.controllers[static_cast<std::size_t>(report.worst.leading_joint)];
+  source.check().fail(s, "controller", lead.entry, "controller[" + std::to_string(lead.entry) + "]",
+                      describe_unstable_gains(report, cfg));
+}
 
 // expect { ... }: a joint's own entry, else the joint-0 entry, else no bounds.
 Expectations resolve_expectations(const contract::ScenarioSource& source, const RunConfig& cfg) {
@@ -95,6 +114,7 @@ RunConfig resolve_run_config(const contract::ScenarioSource& source) {
   cfg.transient_s = rd.read<double>(kTransient);
   cfg.settle_band_rad = rd.read<double>(kSettleBand);
   cfg.expect = resolve_expectations(source, cfg);
+  check_run_gains(source, cfg);
   return cfg;
 }
 

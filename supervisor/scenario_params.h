@@ -50,7 +50,8 @@ inline std::vector<contract::ParamTable> scenario_param_tables() {
           run::kCorruptCommands,
           plant_p::kDivergence,
           params::kExpectations,
-          params::kJointExpectation};
+          params::kJointExpectation,
+          params::kGainCheck};
 }
 
 // The fields that hold the scenario's structure: nested messages, lists of messages, the choices
@@ -78,6 +79,9 @@ inline std::vector<contract::StructuralField> scenario_structural_fields() {
       {kScenario, "expect",
        "what the run must reach, checked like a test, and what may happen without making it "
        "degraded (docs/faults.md, \"Verdicts\")"},
+      {kScenario, "gain_check",
+       "the load-time check that every joint's PID gains are stable at dt on the arm along the "
+       "reference (docs/method.md); absent: refuse unstable gains"},
       {"armloop.scenario.Expectations", "joint",
        "per joint (its own entry, else the entry with joint 0); none: no bound"},
       {"armloop.scenario.Arm", "links",

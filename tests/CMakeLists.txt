@@ -72,6 +72,11 @@ armloop_test(loop_statistics_test SOURCES plant_service/loop_statistics_test.cc
 
 armloop_test(run_config_test SOURCES supervisor/run_config_test.cc
              DEPS armloop::supervisor_io LABELS unit)
+armloop_test(loop_stability_test SOURCES supervisor/loop_stability_test.cc
+             DEPS armloop::supervisor_core LABELS unit)
+armloop_test(gain_check_test SOURCES supervisor/gain_check_test.cc
+             DEPS armloop::supervisor_io LABELS unit)
+target_compile_definitions(gain_check_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 armloop_test(inprocess_runner_test SOURCES supervisor/inprocess_runner_test.cc
              DEPS armloop::supervisor_io LABELS unit)
 armloop_test(metrics_test SOURCES supervisor/metrics_test.cc DEPS armloop::supervisor_core

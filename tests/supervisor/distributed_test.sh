@@ -391,7 +391,7 @@ PY
     expect_exit 2 "unknown profile" "$armloop" run "$scen/payload.textproto" --profile nope
     expect_exit 2 "domain" "$armloop" run "$scen/payload.textproto" --domain 999
     # An unknown command is named, with the commands there are (issue 21).
-    expect_exit 2 "unknown command 'bogus' (commands: run, compare, diff, sweep, recover, echo, top)" \
+    expect_exit 2 "unknown command 'bogus' (commands: run, compare, diff, sweep, recover, gains, echo, top)" \
       "$armloop" bogus
     # top --once with no bench says so and exits 1 (it printed empty tables and exited 0). Domain
     # 121: no other case uses it.
