@@ -55,6 +55,10 @@ ArmDynamics::ArmDynamics(const ArmParams& params) : params_(params) {
       params_.viscous_friction.empty()
           ? JointVector(JointVector::Zero(n_))
           : JointVector(Eigen::Map<const Eigen::VectorXd>(params_.viscous_friction.data(), n_));
+  drive_ = params_.drive_inertia.empty()
+               ? JointVector(JointVector::Zero(n_))
+               : JointVector(Eigen::Map<const Eigen::VectorXd>(params_.drive_inertia.data(), n_));
+  has_drives_ = (drive_.array() > 0.0).any();
 }
 
 ArmDynamics::Absolute ArmDynamics::absolute(const JointVector& q, const JointVector& qdot,
@@ -104,14 +108,18 @@ JointVector ArmDynamics::absolute_coriolis(const Absolute& a) const {
   return h;
 }
 
-JointMatrix ArmDynamics::mass_matrix(const JointVector& q, double payload_kg) const {
-  const JointMatrix m_abs = absolute_mass_matrix(absolute(q, JointVector::Zero(n_), payload_kg));
-  // M = Tᵀ M^θ T: row and column suffix sums.
+JointMatrix ArmDynamics::joint_mass_matrix(const JointMatrix& m_abs) const {
+  // M = Tᵀ M^θ T (row and column suffix sums) + the drives' r²J_m on the diagonal.
   JointMatrix m(n_, n_);
   for (int i = 0; i < n_; ++i) {
     for (int j = i; j < n_; ++j) m(i, j) = m(j, i) = m_abs.bottomRightCorner(n_ - i, n_ - j).sum();
   }
+  m.diagonal() += drive_;
   return m;
+}
+
+JointMatrix ArmDynamics::mass_matrix(const JointVector& q, double payload_kg) const {
+  return joint_mass_matrix(absolute_mass_matrix(absolute(q, JointVector::Zero(n_), payload_kg)));
 }
 
 JointVector ArmDynamics::gravity_torque(const JointVector& q, double payload_kg) const {
@@ -127,6 +135,14 @@ JointVector ArmDynamics::acceleration(const JointVector& q, const JointVector& q
                                       const JointVector& tau, double payload_kg) const {
   const Absolute a = absolute(q, qdot, payload_kg);
   const JointVector tau_joint = tau - friction_.cwiseProduct(qdot);
+  if (has_drives_) {
+    // The drives live in joint space: (Tᵀ M^θ T + D) q̈ = τ − B q̇ − Tᵀ (h + G).
+    const JointVector rhs =
+        tau_joint - transpose_t_times(absolute_coriolis(a) + absolute_gravity(a));
+    const Eigen::LLT<JointMatrix> llt(joint_mass_matrix(absolute_mass_matrix(a)));
+    return llt.solve(rhs);
+  }
+  // Direct drive: solved in absolute angles, M^θ θ̈ = T⁻ᵀ (τ − B q̇) − h − G.
   const JointVector rhs =
       inverse_transpose_t_times(tau_joint) - absolute_coriolis(a) - absolute_gravity(a);
   const Eigen::LLT<JointMatrix> llt(absolute_mass_matrix(a));
@@ -138,12 +154,13 @@ JointVector ArmDynamics::inverse_dynamics(const JointVector& q, const JointVecto
   const Absolute a = absolute(q, qdot, payload_kg);
   const JointVector tau_abs =
       absolute_mass_matrix(a) * cumulative_sum(qddot) + absolute_coriolis(a) + absolute_gravity(a);
-  return transpose_t_times(tau_abs) + friction_.cwiseProduct(qdot);
+  return transpose_t_times(tau_abs) + friction_.cwiseProduct(qdot) + drive_.cwiseProduct(qddot);
 }
 
 double ArmDynamics::energy(const JointVector& q, const JointVector& qdot, double payload_kg) const {
   const Absolute a = absolute(q, qdot, payload_kg);
-  const double kinetic = 0.5 * a.theta_dot.dot(absolute_mass_matrix(a) * a.theta_dot);
+  const double kinetic = 0.5 * a.theta_dot.dot(absolute_mass_matrix(a) * a.theta_dot) +
+                         0.5 * qdot.dot(drive_.cwiseProduct(qdot));
   const double potential =
       params_.gravity * (a.mu.array() * lengths_.array() * a.sin_theta.array()).sum();
   return kinetic + potential;

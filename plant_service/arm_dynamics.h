@@ -8,7 +8,8 @@
 //   M^θ_ab = μ_max(a,b) l_a l_b cos(θ_a - θ_b),   h_a = Σ_b μ_max(a,b) l_a l_b sin(θ_a - θ_b) θ̇_b²,
 //   G^θ_a = g μ_a l_a cos θ_a,                    with μ_a = Σ_{j >= a} m_j (payload in m_n),
 // and joint space follows from θ = T q (T lower-triangular ones): M = Tᵀ M^θ T, G = Tᵀ G^θ,
-// τ^θ = T⁻ᵀ τ. For n = 2 this is the textbook two-link model (checked in the tests).
+// τ^θ = T⁻ᵀ τ. For n = 2 this is the textbook two-link model (checked in the tests). Geared drives
+// add their reflected rotor inertia r²J_m to M's diagonal (ArmParams::drive_inertia).
 #pragma once
 
 #include "common/joint_vector.h"
@@ -45,6 +46,7 @@ class ArmDynamics {
   struct Absolute;  // θ, θ̇, their sines and cosines, μ: shared by every quantity above
   Absolute absolute(const JointVector& q, const JointVector& qdot, double payload_kg) const;
   JointMatrix absolute_mass_matrix(const Absolute& a) const;
+  JointMatrix joint_mass_matrix(const JointMatrix& absolute_mass) const;
   JointVector absolute_gravity(const Absolute& a) const;
   JointVector absolute_coriolis(const Absolute& a) const;
 
@@ -54,6 +56,8 @@ class ArmDynamics {
   JointVector lengths_;
   JointVector masses_;
   JointVector friction_;
+  JointVector drive_;        // r²J_m per joint [kg·m²]
+  bool has_drives_ = false;  // any > 0: solve in joint space
 };
 
 }  // namespace armloop::plant

@@ -31,8 +31,15 @@ void ArmParams::validate() const {
     reject("viscous_friction (count)", "0 or the number of links (" + std::to_string(n) + ")",
            static_cast<double>(viscous_friction.size()));
   }
+  if (!drive_inertia.empty() && drive_inertia.size() != n) {
+    reject("drive_inertia (count)", "0 or the number of links (" + std::to_string(n) + ")",
+           static_cast<double>(drive_inertia.size()));
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const std::string idx = "[" + std::to_string(i + 1) + "]";
+    if (!drive_inertia.empty() && (!std::isfinite(drive_inertia[i]) || drive_inertia[i] < 0.0)) {
+      reject("drive_inertia" + idx, "finite and >= 0 kg·m²", drive_inertia[i]);
+    }
     if (!std::isfinite(link_lengths[i]) || link_lengths[i] <= 0.0) {
       reject("link_lengths" + idx, "finite and > 0 m", link_lengths[i]);
     }

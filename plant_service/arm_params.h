@@ -17,16 +17,21 @@ struct ArmParams {
   std::vector<double> link_lengths{0.5, 0.5};  // l_i [m]; l1 = l2 = 0.5 m, section V
   std::vector<double> link_masses{10.0, 8.0};  // m_i [kg] at the distal ends; m1 = 10, m2 = 8, §V
   std::vector<double> viscous_friction{};      // b_i [N·m·s/rad] per joint; empty = none (§II)
-  double gravity = 9.81;                       // g [m/s²], along -y in the plane of motion
-  double dt = 0.002;                           // integration step [s]; RK4 at 0.002 s, section V
-  int payload_link = 0;                        // 1..n: the link carrying the payload; 0 = last
+  // r_i² J_m,i [kg·m²] per joint: the motor's rotor seen through its gear of ratio r_i, spinning
+  // with the joint's own angle (Spong's model; its gyroscopic coupling neglected). Added to M's
+  // diagonal. Empty = none: direct drive, the paper's arm.
+  std::vector<double> drive_inertia{};
+  double gravity = 9.81;  // g [m/s²], along -y in the plane of motion
+  double dt = 0.002;      // integration step [s]; RK4 at 0.002 s, section V
+  int payload_link = 0;   // 1..n: the link carrying the payload; 0 = last
 
   int joint_count() const { return static_cast<int>(link_lengths.size()); }
   // 0-based index of the link carrying the payload.
   int payload_index() const { return payload_link == 0 ? joint_count() - 1 : payload_link - 1; }
 
   // Throws ConfigError naming the first bad value: 1..kMaxJoints links, lengths and masses finite
-  // and > 0, as many masses (and frictions, when given) as links, frictions finite and >= 0,
+  // and > 0, as many masses (and frictions and drive inertias, when given) as links, frictions
+  // and drive inertias finite and >= 0,
   // gravity finite and >= 0, dt finite and > 0, payload_link within 0..n.
   void validate() const;
 };

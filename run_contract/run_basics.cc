@@ -24,6 +24,7 @@ const ParamSpec& kPayloadLink = params::kArm["payload_link"];
 const ParamSpec& kLinkLength = params::kLink["length_m"];
 const ParamSpec& kLinkMass = params::kLink["mass_kg"];
 const ParamSpec& kLinkFriction = params::kLink["viscous_friction"];
+const ParamSpec& kLinkDrive = params::kLink["drive_inertia"];
 const ParamSpec& kOffset = params::kSinusoid["offset_rad"];
 const ParamSpec& kAmplitude = params::kSinusoid["amplitude_rad"];
 const ParamSpec& kPeriod = params::kSinusoid["period_s"];
@@ -47,7 +48,7 @@ plant::ArmParams resolve_arm(const pb::Scenario& s, const FieldCheck& r) {
     params.link_lengths.clear();
     params.link_masses.clear();
     params.viscous_friction.clear();
-    bool friction = false;
+    bool friction = false, drives = false;
     for (int i = 0; i < arm.links_size(); ++i) {
       ParamReader link(r, arm.links(i), "arm.links[" + std::to_string(i) + "]");
       link.in_element(arm, "links", i);
@@ -55,8 +56,11 @@ plant::ArmParams resolve_arm(const pb::Scenario& s, const FieldCheck& r) {
       params.link_masses.push_back(link.read<double>(kLinkMass));
       params.viscous_friction.push_back(link.read<double>(kLinkFriction));
       friction = friction || params.viscous_friction.back() > 0.0;
+      params.drive_inertia.push_back(link.read<double>(kLinkDrive));
+      drives = drives || params.drive_inertia.back() > 0.0;
     }
     if (!friction) params.viscous_friction.clear();
+    if (!drives) params.drive_inertia.clear();
     r.check(arm.links_size() <= kMaxJoints, arm, "links", "arm.links",
             "at most " + std::to_string(kMaxJoints) + " links, got " +
                 std::to_string(arm.links_size()));

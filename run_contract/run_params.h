@@ -45,6 +45,10 @@ inline constexpr ParamSpec kLinkSpecs[] = {
      "the point mass at the link's distal end", "m_i", "§V"},
     {"viscous_friction", PT::kDouble, dflt(0), ge(0), kNoBound, "N·m·s/rad",
      "viscous friction of the joint (the paper has none)", "b_i", "§II"},
+    {"drive_inertia", PT::kDouble, dflt(0), ge(0), kNoBound, "kg·m²",
+     "the joint's motor rotor seen through its gear (r²J_m), added to M's diagonal; 0: direct "
+     "drive (the paper's arm)",
+     "r²J_m"},
 };
 inline constexpr ParamTable kLink =
     param_table("armloop.scenario.Link", "run_contract/run_basics.cc", kLinkSpecs);

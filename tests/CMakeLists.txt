@@ -212,7 +212,7 @@ set(identity_payload payload payload-normalized payload-fixed_pid payload-comput
 set(identity_generalization generalization generalization-normalized generalization-neuro_ff)
 set(identity_noisy noisy noisy-normalized noisy-computed_torque)
 set(identity_nlink arm3-payload-normalized arm3-payload-fixed_pid arm3-payload-neuro_ff
-    arm6-payload-fixed_pid)
+    arm6-geared-payload-fixed_pid arm6-geared-payload-normalized)
 set(domain 60)
 foreach(family nominal mismatch payload generalization noisy nlink)
   add_test(NAME distributed_lockstep_identity_${family}

@@ -133,5 +133,50 @@ TEST(ArmDynamicsTest, PowerBalanceDotEnergyEqualsInputPower) {
   }
 }
 
+// Geared drives (ArmParams::drive_inertia): r²J_m on M's diagonal, in every quantity alike.
+TEST(ArmDynamicsTest, DrivesAddTheirInertiaToTheDiagonalOnly) {
+  for (int n : {2, 3, 6}) {
+    const ArmParams direct = n == 2 ? ArmParams{} : chain(n);
+    ArmParams geared = direct;
+    for (int i = 0; i < n; ++i) geared.drive_inertia.push_back(0.05 * (i + 1));
+    const ArmDynamics a{direct}, b{geared};
+    JointVector q(n), drive(n);
+    for (int i = 0; i < n; ++i) q[i] = 0.3 * i - 0.7, drive[i] = 0.05 * (i + 1);
+    const JointMatrix diff = b.mass_matrix(q, 1.0) - a.mass_matrix(q, 1.0);
+    EXPECT_LT((diff - JointMatrix(drive.asDiagonal())).cwiseAbs().maxCoeff(), 1e-14) << n;
+    EXPECT_EQ(b.gravity_torque(q, 1.0), a.gravity_torque(q, 1.0));
+  }
+}
+
+TEST(ArmDynamicsTest, WithDrivesForwardAndInverseAreInverseAndPowerBalances) {
+  for (int n : {2, 3, 6}) {
+    ArmParams p = n == 2 ? ArmParams{} : chain(n);
+    for (int i = 0; i < n; ++i) p.drive_inertia.push_back(0.2 / (i + 1));
+    const ArmDynamics dyn{p};
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-2.0, 2.0);
+    JointVector q(n), v(n), a(n), tau(n);
+    for (int i = 0; i < n; ++i) q[i] = u(rng), v[i] = u(rng), a[i] = u(rng), tau[i] = u(rng);
+    const JointVector t = dyn.inverse_dynamics(q, v, a, 1.5);
+    EXPECT_LT((dyn.acceleration(q, v, t, 1.5) - a).cwiseAbs().maxCoeff(), 1e-9) << "n = " << n;
+    // dE/dt = q̇ᵀ τ (no friction): the rotors' ½ r²J_m q̇² is in the energy.
+    const JointVector acc = dyn.acceleration(q, v, tau, 0.0);
+    const double h = 1e-6;
+    const double e_plus = dyn.energy(q + h * v + 0.5 * h * h * acc, v + h * acc, 0.0);
+    const double e_minus = dyn.energy(q - h * v + 0.5 * h * h * acc, v - h * acc, 0.0);
+    EXPECT_NEAR((e_plus - e_minus) / (2 * h), v.dot(tau), 1e-5) << "n = " << n;
+  }
+}
+
+TEST(ArmDynamicsTest, ZeroDrivesAreDirectDriveBitForBit) {
+  ArmParams p = chain(6);
+  const ArmDynamics direct{p};
+  p.drive_inertia.assign(6, 0.0);
+  const ArmDynamics zero{p};
+  JointVector q(6), v(6), tau(6);
+  for (int i = 0; i < 6; ++i) q[i] = 0.1 * i, v[i] = 0.5 - 0.2 * i, tau[i] = 1.0 + i;
+  EXPECT_EQ(zero.acceleration(q, v, tau, 2.0), direct.acceleration(q, v, tau, 2.0));
+}
+
 }  // namespace
 }  // namespace armloop::plant

@@ -73,7 +73,19 @@ INSTANTIATE_TEST_SUITE_P(
                 [](ArmParams& p) {
                   p.viscous_friction = {0.1, -1.0};
                 },
-                "viscous_friction[2]"}),
+                "viscous_friction[2]"},
+        BadCase{"drive_count", [](ArmParams& p) { p.drive_inertia = {0.1}; },
+                "drive_inertia (count)"},
+        BadCase{"nan_drive",
+                [](ArmParams& p) {
+                  p.drive_inertia = {std::numeric_limits<double>::quiet_NaN(), 0.1};
+                },
+                "drive_inertia[1]"},
+        BadCase{"negative_drive",
+                [](ArmParams& p) {
+                  p.drive_inertia = {0.1, -0.2};
+                },
+                "drive_inertia[2]"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) {
       return std::string(param_info.param.name);
     });

@@ -89,6 +89,12 @@ TEST(PlantTest, EnergyIsConservedForThreeLinks) {
   EXPECT_LE(energy_drift(links({0.5, 0.4, 0.3}, {10, 6, 3}), 2.0, 0.4), 1e-6);
 }
 
+TEST(PlantTest, EnergyIsConservedForSixLinksWithDrives) {
+  ArmParams p = links({0.40, 0.35, 0.30, 0.25, 0.20, 0.15}, {10, 8, 6, 4, 2, 1});
+  p.drive_inertia = {0.2, 0.15, 0.1, 0.05, 0.03, 0.02};
+  EXPECT_LE(energy_drift(p, 2.0, 0.1), 1e-6);
+}
+
 TEST(PlantTest, EnergyIsConservedForSixLinks) {
   ArmParams p = links({0.40, 0.35, 0.30, 0.25, 0.20, 0.15}, {10, 8, 6, 4, 2, 1});
   EXPECT_LE(energy_drift(p, 2.0, 0.1), 1e-6);
