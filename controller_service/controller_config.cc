@@ -156,7 +156,7 @@ class JointResolver {
 
   ControllerSpec resolve(const pb::JointController& c) const {
     ControllerSpec spec;
-    spec.torque_limit = b_.torque_limit;
+    spec.torque_limit = b_.torque_limit_of(j_);
     spec.entry = ci_;
     switch (c.kind_case()) {
       case pb::JointController::kFixedPid:
@@ -228,7 +228,7 @@ class JointResolver {
     spec.gains = k0;
     q.nominal_inertia = inertia;
     q.dt = b_.dt();
-    q.torque_limit = b_.torque_limit;
+    q.torque_limit = b_.torque_limit_of(j_);
     q.seed = b_.seed * 1000003ULL + static_cast<std::uint64_t>(j_ + 1);
     // The learning constants the file sets replace the variant's preset.
     for (const auto& c : params::kNeuroConstants) {
@@ -277,7 +277,7 @@ class JointResolver {
     q.gains = spec.gains = k;
     q.nominal_inertia = inertia;
     q.dt = b_.dt();
-    q.torque_limit = b_.torque_limit;
+    q.torque_limit = b_.torque_limit_of(j_);
     q.joint = j_;
     q.joint_count = b_.joint_count();
     q.seed = b_.seed * 1000003ULL + static_cast<std::uint64_t>(j_ + 1);

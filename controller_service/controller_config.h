@@ -34,7 +34,7 @@ struct ControllerSpec {
   NeuroFfParams ff;        // kNeuroFf
   double ct_omega = 20.0;  // kComputedTorque
   double ct_nominal_payload = 0.0;
-  // The scenario's |u| limit [N·m] (RunBasics::torque_limit): the PIDs stop integrating while
+  // The joint's |u| limit [N·m] (RunBasics::torque_limit_of): the PIDs stop integrating while
   // their torque is beyond it (anti-windup, docs/method.md); none: no limit.
   std::optional<double> torque_limit;
   std::string load_weights;     // taken from the scenario's folder; empty: none

@@ -42,7 +42,7 @@ const msg::JointCommand& StepResponder::answer(const msg::JointState& state) {
   const JointOutput out = controller_.step(in);
   command_.step(static_cast<std::uint32_t>(k));
   // Limited here as the in-process runner limits it: the plant refuses what exceeds the limit.
-  command_.torque(run_.applied_torque(out.u));
+  command_.torque(run_.applied_torque(i_, out.u));
   msg::StepDiagnostics& d = command_.diagnostics();
   d.q_hat_next(out.q_hat_next);
   d.model_error(out.model_error);

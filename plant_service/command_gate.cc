@@ -1,6 +1,9 @@
 #include "plant_service/command_gate.h"
 
 #include <cmath>
+#include <string>
+
+#include "common/errors.h"
 
 namespace armloop::plant {
 
@@ -26,12 +29,18 @@ const char* rejection_name(Rejection r) {
   return "none";
 }
 
-CommandGate::CommandGate(int joints, std::uint64_t run_id, std::optional<double> torque_limit,
-                         bool freerun)
-    : joints_(joints),
-      run_id_(run_id),
-      limit_(torque_limit.value_or(kHardTorqueLimit)),
-      freerun_(freerun) {}
+CommandGate::CommandGate(int joints, std::uint64_t run_id,
+                         const std::vector<std::optional<double>>& torque_limits, bool freerun)
+    : joints_(joints), run_id_(run_id), freerun_(freerun) {
+  if (joints < 1 || joints > kMaxJoints ||
+      torque_limits.size() != static_cast<std::size_t>(joints)) {
+    throw ConfigError("command gate: " + std::to_string(torque_limits.size()) +
+                      " torque limits for " + std::to_string(joints) + " joints");
+  }
+  for (std::size_t j = 0; j < torque_limits.size(); ++j) {
+    limit_[j] = torque_limits[j].value_or(kHardTorqueLimit);
+  }
+}
 
 Rejection CommandGate::check(std::uint64_t run_id, int joint, std::uint64_t step, double torque,
                              std::uint64_t writer, std::uint64_t k, int channel_joint) {
@@ -43,7 +52,7 @@ Rejection CommandGate::check(std::uint64_t run_id, int joint, std::uint64_t step
     r = Rejection::kJoint;
   } else if (!std::isfinite(torque)) {
     r = Rejection::kNonFinite;
-  } else if (std::abs(torque) > limit_) {
+  } else if (std::abs(torque) > limit_[j]) {
     r = Rejection::kOverLimit;
   } else if (step > k) {
     r = Rejection::kFuture;

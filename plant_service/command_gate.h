@@ -15,6 +15,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "common/joint_vector.h"
 
@@ -38,7 +39,15 @@ inline constexpr double kHardTorqueLimit = 1e6;
 
 class CommandGate {
  public:
-  CommandGate(int joints, std::uint64_t run_id, std::optional<double> torque_limit, bool freerun);
+  // torque_limits: each joint's |τ| limit (none: kHardTorqueLimit), one per joint.
+  CommandGate(int joints, std::uint64_t run_id,
+              const std::vector<std::optional<double>>& torque_limits, bool freerun);
+  // The same limit on every joint.
+  CommandGate(int joints, std::uint64_t run_id, std::optional<double> torque_limit, bool freerun)
+      : CommandGate(
+            joints, run_id,
+            std::vector<std::optional<double>>(static_cast<std::size_t>(joints), torque_limit),
+            freerun) {}
 
   // Checks a command (joint 1-based, as on the wire) against plant step k. On acceptance the
   // step becomes the joint's last applied one.
@@ -62,7 +71,7 @@ class CommandGate {
  private:
   int joints_;
   std::uint64_t run_id_;
-  double limit_;
+  std::array<double, kMaxJoints> limit_{};
   bool freerun_;
   std::array<std::uint64_t, kMaxJoints> owner_{};
   std::array<bool, kMaxJoints> owned_{};

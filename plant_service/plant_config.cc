@@ -128,7 +128,10 @@ void resolve_safe_hold(const pb::Scenario& s, const contract::RunBasics& b, cons
   hold.hold_max_steps = b.steps_of(rd.read<double>(kHoldMax));
   hold.loss_after_steps = rd.read<std::uint32_t>(kDetectPeriods);
   hold.ramp_steps = rd.read<std::uint32_t>(kRampSteps);
-  hold.torque_limit = b.torque_limit.value_or(1e6);
+  hold.torque_limits = JointVector(b.joint_count());
+  for (int j = 0; j < b.joint_count(); ++j) {
+    hold.torque_limits[j] = b.torque_limit_of(j).value_or(1e6);
+  }
   const std::string on_loss = rd.read<std::string>(kOnLoss);
   if (on_loss == "hold") {
     hold.end_run_on_loss = false;

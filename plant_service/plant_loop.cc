@@ -31,7 +31,7 @@ PlantLoop::PlantLoop(const contract::RunBasics& run, const PlantConfig& own, std
       hold_(own.safe_hold, n_, freerun),
       barrier_(clock),
       stats_(run.steps, n_, freerun ? run.dt() * 1e6 : 0.0),
-      gate_(n_, run_id, run.torque_limit, freerun),
+      gate_(n_, run_id, run.torque_limits(), freerun),
       q_meas_(JointVector::Zero(n_)),
       qdot_meas_(JointVector::Zero(n_)),
       tau_(JointVector::Zero(n_)),

@@ -31,8 +31,10 @@ SafeHold::SafeHold(const SafeHoldParams& params, int joints, bool freerun)
     throw ConfigError("faults.brake_damping: must be finite and >= 0");
   }
   if (p_.loss_after_steps < 1) throw ConfigError("faults.detect_periods: must be >= 1");
-  if (!(p_.torque_limit > 0.0) || !std::isfinite(p_.torque_limit)) {
-    throw ConfigError("safe hold: the torque limit must be finite and > 0");
+  if (p_.torque_limits.size() == 0) p_.torque_limits = JointVector::Constant(joints, 1e6);
+  if (p_.torque_limits.size() != joints || !p_.torque_limits.allFinite() ||
+      !(p_.torque_limits.array() > 0.0).all()) {
+    throw ConfigError("safe hold: one torque limit per joint, each finite and > 0");
   }
   commanded_ = JointVector::Zero(joints);
   ramp_from_ = JointVector::Zero(joints);
@@ -122,7 +124,7 @@ std::uint32_t SafeHold::apply(std::uint64_t k, const JointVector& qdot, JointVec
       }
     }
     if (!std::isfinite(t)) t = 0.0;
-    tau[j] = std::clamp(t, -p_.torque_limit, p_.torque_limit);
+    tau[j] = std::clamp(t, -p_.torque_limits[j], p_.torque_limits[j]);
     if (mode_[u] != before) changed |= bit;
     reported_[u] = mode_[u];
   }

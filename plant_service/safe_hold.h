@@ -31,8 +31,9 @@ struct SafeHoldParams {
   std::uint64_t hold_max_steps = 250;    // `hold`: the last torque at most this long, then brake
   std::uint64_t loss_after_steps = 3;    // free-run: lost when the newest command is this old
   std::uint64_t ramp_steps = 50;         // hand-over ramp length [steps] (0: switch at once)
-  double torque_limit = 1e6;             // every fallback and ramp torque is clamped to this
-  bool end_run_on_loss = false;          // faults.on_loss "end": the node ends the run instead
+  // Each joint's fallback and ramp torque is clamped to its limit [N·m]; empty: 1e6 on every joint.
+  JointVector torque_limits;
+  bool end_run_on_loss = false;  // faults.on_loss "end": the node ends the run instead
 };
 
 enum class JointMode : std::uint8_t { kLive, kLost, kHandover };

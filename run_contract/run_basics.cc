@@ -18,6 +18,7 @@ const ParamSpec& kDescription = params::kScenario["description"];
 const ParamSpec& kDurationS = params::kScenario["duration_s"];
 const ParamSpec& kSeed = params::kScenario["seed"];
 const ParamSpec& kTorqueLimit = params::kScenario["torque_limit"];
+const ParamSpec& kTorqueLimits = params::kScenario["torque_limits_nm"];
 const ParamSpec& kGravity = params::kArm["gravity"];
 const ParamSpec& kDt = params::kArm["dt"];
 const ParamSpec& kPayloadLink = params::kArm["payload_link"];
@@ -198,6 +199,13 @@ RunBasics resolve_basics(const ScenarioSource& source) {
   b.reference = resolve_reference(s, n, r);
   b.seed = top.read<std::uint64_t>(kSeed);
   b.torque_limit = top.read_optional<double>(kTorqueLimit);
+  const int limits = top.size(kTorqueLimits);
+  if (limits != 0 && limits != n) {
+    top.fail(kTorqueLimits,
+             "one per joint (" + std::to_string(n) + "), got " + std::to_string(limits));
+  }
+  for (int j = 0; j < limits; ++j)
+    b.joint_torque_limits.push_back(top.read<double>(kTorqueLimits, j));
 
   JointVector q_d0;
   b.reference.position(0.0, q_d0);

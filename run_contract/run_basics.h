@@ -60,7 +60,8 @@ struct RunBasics {
   Reference reference{{}};
   std::uint64_t steps = 0;
   std::uint64_t seed = 0;
-  std::optional<double> torque_limit;  // [N·m], on every joint
+  std::optional<double> torque_limit;       // [N·m], on every joint (unless joint_torque_limits)
+  std::vector<double> joint_torque_limits;  // [N·m] per joint, base to tip; empty: torque_limit
   // Per joint, the inertia that gains and brakes are designed on when the scenario gives none:
   // the paper's (10, 2) kg·m² for its arm, else M_jj(q_d(0)), the inertia joint j feels at the
   // start pose with the other joints held.
@@ -81,8 +82,19 @@ struct RunBasics {
     if (n >= 9.2e18) return std::numeric_limits<std::uint64_t>::max();
     return static_cast<std::uint64_t>(n);
   }
-  // The torque the plant applies for a commanded u (limited_torque).
-  double applied_torque(double u) const { return limited_torque(torque_limit, u); }
+  // Joint j's (0-based) |u| limit: its own, else the one of every joint, else none.
+  std::optional<double> torque_limit_of(int j) const {
+    if (!joint_torque_limits.empty()) return joint_torque_limits[static_cast<std::size_t>(j)];
+    return torque_limit;
+  }
+  // Every joint's, in joint order.
+  std::vector<std::optional<double>> torque_limits() const {
+    std::vector<std::optional<double>> l;
+    for (int j = 0; j < joint_count(); ++j) l.push_back(torque_limit_of(j));
+    return l;
+  }
+  // The torque the plant applies to joint j (0-based) for a commanded u (limited_torque).
+  double applied_torque(int j, double u) const { return limited_torque(torque_limit_of(j), u); }
 };
 
 // Resolves and validates name, arm, duration, reference, seed, torque limit, fault script and

@@ -21,6 +21,10 @@ inline constexpr ParamSpec kScenarioSpecs[] = {
      "(`armloop run --seed` replaces it)"},
     {"torque_limit", PT::kDouble, none("no clamp"), gt(0), kNoBound, "N·m",
      "|u| clamp on every joint: the plant applies the clamped torque"},
+    {"torque_limits_nm", PT::kDouble, none("torque_limit's"), gt(0), kNoBound, "N·m",
+     "per joint, base to tip: each joint's |u| clamp, in place of torque_limit; every controller "
+     "limits its command to it and the plant applies at most it",
+     "", "", "one per joint, or none"},
 };
 inline constexpr ParamTable kScenario =
     param_table("armloop.scenario.Scenario", "run_contract/run_basics.cc", kScenarioSpecs);

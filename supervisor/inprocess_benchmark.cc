@@ -128,7 +128,7 @@ void ClosedLoopStep(benchmark::State& st) {
     for (int i = 0; i < n; ++i) {
       const ctl::JointOutput out = controllers[static_cast<std::size_t>(i)]->step(
           armloop::controller::joint_input(ks, i, arm, q_d_next));
-      tau[i] = cfg.applied_torque(out.u);
+      tau[i] = cfg.applied_torque(i, out.u);
     }
     plant.step(tau);
   }

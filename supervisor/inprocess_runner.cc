@@ -53,7 +53,7 @@ void run_inprocess(const RunConfig& cfg, ControllerSet& controllers, RunRecord& 
     for (int i = 0; i < n; ++i) {
       const controller::JointOutput out = controllers[static_cast<std::size_t>(i)]->step(
           controller::joint_input(k, i, arm, q_d_next));
-      tau[i] = cfg.applied_torque(out.u);
+      tau[i] = cfg.applied_torque(i, out.u);
       record.joints.push_back(
           joint_row(state.q[i], state.qdot[i], arm.q[i], arm.qdot[i], arm.q_d[i], tau[i], out));
     }

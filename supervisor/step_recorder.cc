@@ -19,7 +19,7 @@ StepRecorder::StepRecorder(const RecorderSpec& spec, contract::Reference referen
       sink_(&sink),
       // Enough for the detection window after a step (held_at), never more than the run's steps.
       window_(std::min(std::max(spec.window, spec.loss_after_steps + 4), spec.steps + 1)),
-      gate_(spec.joints, spec.run_id, spec.torque_limit, true),
+      gate_(spec.joints, spec.run_id, spec.torque_limits, true),
       blank_(joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{})) {
   if (n_ < 1 || n_ > kMaxJoints) {
     throw ConfigError("step recorder: joints must be 1.." + std::to_string(kMaxJoints) + ", got " +
@@ -236,7 +236,8 @@ void StepRecorder::hand_on() {
         row.q_d = q_d[i];
         // No state k + 1 to report the applied torque: the command, limited as the plant would.
         if (!next_state && (s.command_mask & (1u << i))) {
-          row.u = contract::limited_torque(spec_.torque_limit, command_torques_[slot(k, i)]);
+          row.u = contract::limited_torque(spec_.torque_limits[static_cast<std::size_t>(i)],
+                                           command_torques_[slot(k, i)]);
         }
       }
       sink_->on_step({k, t, s.payload_mass}, &rows_[slot(k, 0)], complete);

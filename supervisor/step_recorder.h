@@ -51,9 +51,9 @@ struct RecorderSpec {
   int joints = 0;                      // n, 1..kMaxJoints
   double dt = 0.002;                   // [s]
   std::uint64_t loss_after_steps = 3;  // SafeHoldParams::loss_after_steps (the detection window)
-  std::optional<double> torque_limit;  // the scenario's [N·m]
-  std::uint64_t run_id = 0;            // samples of other runs are ignored
-  plant::DivergenceBounds divergence;  // the plant's (PlantConfig::divergence)
+  std::vector<std::optional<double>> torque_limits;  // the scenario's, per joint [N·m]
+  std::uint64_t run_id = 0;                          // samples of other runs are ignored
+  plant::DivergenceBounds divergence;                // the plant's (PlantConfig::divergence)
   // Steps in flight: how far the newest sample may run ahead of the oldest step not yet handed on
   // (at least loss_after_steps + 4; at most N + 1 are allocated). 2048 steps: 4 s at 500 Hz.
   std::uint64_t window = 2048;

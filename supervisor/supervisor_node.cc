@@ -56,7 +56,7 @@ class SupervisorRun {
     spec.joints = n_;
     spec.dt = cfg_.dt();
     spec.loss_after_steps = cfg_.plant.safe_hold.loss_after_steps;
-    spec.torque_limit = cfg_.torque_limit;
+    spec.torque_limits = cfg_.torque_limits();
     spec.run_id = run_id_;
     spec.divergence = cfg_.plant.divergence;
     spec_ = spec;  // the recorder starts with the run (open_record)

@@ -95,7 +95,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 void expect_command_is(const msg::JointCommand& c, const contract::RunBasics& run,
                        const JointOutput& out, const JointController& twin, std::uint64_t k) {
-  EXPECT_TRUE(same_bits(c.torque(), run.applied_torque(out.u))) << k;
+  EXPECT_TRUE(same_bits(c.torque(), run.applied_torque(c.joint() - 1, out.u))) << k;
   const msg::StepDiagnostics& d = c.diagnostics();
   EXPECT_TRUE(same_bits(d.q_hat_next(), out.q_hat_next)) << k;
   EXPECT_TRUE(same_bits(d.model_error(), out.model_error)) << k;

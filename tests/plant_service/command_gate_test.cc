@@ -2,6 +2,8 @@
 // from the writer the ownership handshake assigned the joint to, and from no other.
 #include "plant_service/command_gate.h"
 
+#include "common/errors.h"
+
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -94,6 +96,16 @@ TEST(CommandGateTest, TheScenarioLimitReplacesTheHardOne) {
   CommandGate h = owned_gate(1, std::nullopt, false);
   EXPECT_EQ(h.check(kRun, 1, 0, 0.9e6, kOwner, 0), Rejection::kNone);
   EXPECT_EQ(h.check(kRun, 1, 0, 1.1e6, kOwner, 0), Rejection::kOverLimit);
+}
+
+TEST(CommandGateTest, EachJointHasItsOwnLimit) {
+  CommandGate g(2, kRun, std::vector<std::optional<double>>{std::nullopt, 5.0}, false);
+  g.assign(1, kOwner);
+  g.assign(2, kOwner);
+  EXPECT_EQ(g.check(kRun, 1, 0, 10.0, kOwner, 0), Rejection::kNone);
+  EXPECT_EQ(g.check(kRun, 2, 0, 10.0, kOwner, 0), Rejection::kOverLimit);
+  EXPECT_EQ(g.check(kRun, 2, 0, -5.0, kOwner, 0), Rejection::kNone);
+  EXPECT_THROW(CommandGate(2, kRun, std::vector<std::optional<double>>{5.0}, false), ConfigError);
 }
 
 TEST(CommandGateTest, FreerunTakesLateAnswersButNeverOlderThanTheLastApplied) {

@@ -35,7 +35,7 @@ TEST(PlantConfigTest, StartsOnTheReferenceAtRestWithThePapersBrakes) {
   EXPECT_DOUBLE_EQ(p.safe_hold.brake_damping[0], 200.0);
   EXPECT_DOUBLE_EQ(p.safe_hold.brake_damping[1], 40.0);
   EXPECT_EQ(p.safe_hold.hold_max_steps, 250u);
-  EXPECT_DOUBLE_EQ(p.safe_hold.torque_limit, 1e6);
+  EXPECT_EQ(p.safe_hold.torque_limits, JointVector::Constant(2, 1e6));
   EXPECT_TRUE(p.tolerates_loss());
   EXPECT_FALSE(p.lockstep_timeout_s);
   EXPECT_FALSE(p.measurement.any());
@@ -64,7 +64,7 @@ controller { joint: 9 }
   EXPECT_FALSE(p.tolerates_loss());
   EXPECT_EQ(p.safe_hold.fallback, Fallback::kHold);
   EXPECT_EQ(p.safe_hold.loss_after_steps, 5u);
-  EXPECT_DOUBLE_EQ(p.safe_hold.torque_limit, 300.0);
+  EXPECT_EQ(p.safe_hold.torque_limits, JointVector::Constant(2, 300.0));
   EXPECT_DOUBLE_EQ(*p.lockstep_timeout_s, 0.1);
 }
 

@@ -19,7 +19,7 @@ SafeHoldParams params(Fallback f, int n = 2) {
   p.hold_max_steps = 10;
   p.loss_after_steps = 3;
   p.ramp_steps = 4;
-  p.torque_limit = 200.0;
+  p.torque_limits = JointVector::Constant(n, 200.0);
   return p;
 }
 

@@ -40,7 +40,7 @@ TEST(RunBasicsTest, ThePapersArmAndTrajectoryByDefault) {
   EXPECT_EQ(b.plant_state_readers, 1);  // the recorder only
   EXPECT_FALSE(b.torque_limit);
   EXPECT_EQ(b.checkpoint_period_steps, 250u);
-  EXPECT_DOUBLE_EQ(b.applied_torque(1e9), 1e9);
+  EXPECT_DOUBLE_EQ(b.applied_torque(0, 1e9), 1e9);
 }
 
 TEST(RunBasicsTest, OtherArmsDesignOnTheMassMatrixDiagonalAtTheStartPose) {
@@ -57,8 +57,26 @@ torque_limit: 50
   b.reference.position(0.0, q_d0);
   const JointMatrix m = plant::ArmDynamics(b.arm).mass_matrix(q_d0, 0.0);
   for (int j = 0; j < 3; ++j) EXPECT_DOUBLE_EQ(b.nominal_inertia[j], m(j, j));
-  EXPECT_DOUBLE_EQ(b.applied_torque(80.0), 50.0);
-  EXPECT_DOUBLE_EQ(b.applied_torque(-80.0), -50.0);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_DOUBLE_EQ(b.applied_torque(j, 80.0), 50.0);
+    EXPECT_DOUBLE_EQ(b.applied_torque(j, -80.0), -50.0);
+  }
+}
+
+TEST(RunBasicsTest, PerJointTorqueLimitsReplaceTheCommonOne) {
+  const RunBasics b = basics(R"(name: "t"
+duration_s: 1
+torque_limit: 50
+torque_limits_nm: [300, 20]
+)");
+  EXPECT_EQ(b.torque_limit_of(0), 300.0);
+  EXPECT_EQ(b.torque_limit_of(1), 20.0);
+  EXPECT_DOUBLE_EQ(b.applied_torque(0, 80.0), 80.0);
+  EXPECT_DOUBLE_EQ(b.applied_torque(1, -80.0), -20.0);
+  EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\ntorque_limits_nm: [300]\n"),
+              ::testing::HasSubstr(":3: torque_limits_nm: one per joint (2), got 1"));
+  EXPECT_THAT(error_of("name: \"t\"\nduration_s: 1\ntorque_limits_nm: [300, -1]\n"),
+              ::testing::HasSubstr("torque_limits_nm"));
 }
 
 TEST(RunBasicsTest, CountsTheCentralizedControllersAsReadersOfTheArmsState) {

@@ -11,6 +11,7 @@
 
 #include "controller_service/controller_factory.h"
 #include "plant_service/arm_dynamics.h"
+#include "run_contract/scenario_file.h"
 #include "supervisor/metrics.h"
 #include "supervisor/run_config.h"
 
@@ -20,8 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kScenarios = fs::path(ARMLOOP_SOURCE_DIR) / "supervisor" / "scenarios";
 
-RunRecord run(const std::string& scenario) {
-  const RunConfig cfg = load_scenario((kScenarios / scenario).string());
+RunRecord run_config(const RunConfig& cfg) {
   ControllerSet controllers;
   for (int i = 0; i < cfg.joint_count(); ++i)
     controllers.push_back(
@@ -29,6 +29,10 @@ RunRecord run(const std::string& scenario) {
   RunRecord record;
   run_inprocess(cfg, controllers, record);
   return record;
+}
+
+RunRecord run(const std::string& scenario) {
+  return run_config(load_scenario((kScenarios / scenario).string()));
 }
 
 bool bitwise_equal(const RunRecord& a, const RunRecord& b) {
@@ -60,6 +64,23 @@ TEST(InProcessRunnerTest, AppliesPayloadEventsAtTheirExactStep) {
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events[0].step, 1000u);
   EXPECT_EQ(r.events[1].step, 2100u);
+}
+
+TEST(InProcessRunnerTest, EachJointIsLimitedToItsOwnTorqueLimit) {
+  // Unlimited, joint 2 needs up to 6 N·m here (joint 1: over 100): joint 2 limited to 3.
+  const std::string path = (kScenarios / "payload-fixed_pid.textproto").string();
+  const RunConfig cfg = parse_scenario(contract::read_scenario_text(path), path, std::nullopt,
+                                       [](scenario::Scenario& s) {
+                                         s.add_torque_limits_nm(1000);
+                                         s.add_torque_limits_nm(3);
+                                       });
+  const RunRecord r = run_config(cfg);
+  double max_u[2] = {0, 0};
+  for (std::size_t k = 0; k < r.steps.size(); ++k) {
+    for (int j = 0; j < 2; ++j) max_u[j] = std::max(max_u[j], std::abs(r.at(k, j).u));
+  }
+  EXPECT_GT(max_u[0], 20.0);         // joint 1 not held to joint 2's limit
+  EXPECT_DOUBLE_EQ(max_u[1], 3.0);  // joint 2 reaches its own, and never passes it
 }
 
 TEST(InProcessRunnerTest, TheTrueSensitivityIsHalfDtSquaredTimesTheInverseInertia) {

@@ -29,7 +29,7 @@ RecorderSpec spec(std::uint64_t steps, int joints) {
   s.joints = joints;
   s.dt = kDt;
   s.loss_after_steps = 3;  // the detection window: states k + 1 .. k + 5
-  s.torque_limit = kLimit;
+  s.torque_limits.assign(static_cast<std::size_t>(joints), kLimit);
   s.run_id = kRun;
   return s;
 }
