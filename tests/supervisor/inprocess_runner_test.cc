@@ -79,7 +79,7 @@ TEST(InProcessRunnerTest, EachJointIsLimitedToItsOwnTorqueLimit) {
   for (std::size_t k = 0; k < r.steps.size(); ++k) {
     for (int j = 0; j < 2; ++j) max_u[j] = std::max(max_u[j], std::abs(r.at(k, j).u));
   }
-  EXPECT_GT(max_u[0], 20.0);         // joint 1 not held to joint 2's limit
+  EXPECT_GT(max_u[0], 20.0);        // joint 1 not held to joint 2's limit
   EXPECT_DOUBLE_EQ(max_u[1], 3.0);  // joint 2 reaches its own, and never passes it
 }
 
