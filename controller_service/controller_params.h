@@ -141,6 +141,12 @@ inline constexpr ParamSpec kNeuroPidScaleSpecs[] = {
      "gain_form relative: K >= (1 + theta_min) K0", "θ_min"},
     {"theta_max", PT::kDouble, preset(3), kNoBound, kNoBound, "",
      "gain_form relative: K <= (1 + theta_max) K0", "θ_max", "", "> theta_min"},
+    {"gain_leak_time_s", PT::kDouble, preset(0, "1"), ge(0), kNoBound, "s",
+     "switching σ-modification: a gain whose offset |K/K0 − 1| is beyond gain_leak_free is "
+     "pulled back toward K0 at up to 1/gain_leak_time_s (un-learning, bounded drift); 0: none",
+     "τ_σ", "", "0, or at least dt"},
+    {"gain_leak_free", PT::kDouble, preset(1), gt(0), kNoBound, "",
+     "the offset |K/K0 − 1| within which the leakage leaves a gain alone", "M_0"},
 };
 inline constexpr ParamTable kNeuroPidScale =
     contract::map_key_table("armloop.scenario.NeuroPid", "scale",
@@ -172,6 +178,8 @@ inline const NeuroNumber kNeuroScales[] = {
     {kNeuroPidScale["q_scale"], &NeuroPidParams::q_scale},
     {kNeuroPidScale["theta_min"], &NeuroPidParams::theta_min},
     {kNeuroPidScale["theta_max"], &NeuroPidParams::theta_max},
+    {kNeuroPidScale["gain_leak_time_s"], &NeuroPidParams::gain_leak_time_s},
+    {kNeuroPidScale["gain_leak_free"], &NeuroPidParams::gain_leak_free},
 };
 
 // The predictive feed-forward variant (neuro_ff_params.h; defaults equal NeuroFfParams{}'s,

@@ -141,6 +141,28 @@ void NeuroPid::adapt_gains(double e_u_star, const PidLaw::Regressor& h) {
   }
 }
 
+void NeuroPid::leak_gains() {
+  // Switching σ-modification, adapting or not: per gain, no leakage within M0 of K0, then a rate
+  // rising to 1/τ_σ at 2 M0.
+  const double m0 = params_.gain_leak_free;
+  const double step_max = params_.dt / params_.gain_leak_time_s;
+  for (int s = 0; s < 3; ++s) {
+    const double k0 = params_.initial_gains[s];
+    const double theta = params_.gain_form == GainForm::kAbsolute
+                             ? (k0 != 0.0 ? learned_.gains[s] / k0 - 1.0 : 0.0)
+                             : learned_.theta[s];
+    const double a = std::abs(theta);
+    if (a <= m0) continue;
+    const double next = theta * (1.0 - step_max * std::min(1.0, a / m0 - 1.0));
+    if (params_.gain_form == GainForm::kAbsolute) {
+      learned_.gains[s] = k0 * (1.0 + next);
+    } else {
+      learned_.theta[s] = next;
+      learned_.gains[s] = k0 * (1.0 + next);
+    }
+  }
+}
+
 void NeuroPid::align(const JointInput& in, double u_now) {
   if (!finite(in.q) || !finite(in.q_d) || !finite(u_now)) return;
   // The memory a run starts with (delay lines, sliding surfaces, no pending prediction); the
@@ -212,6 +234,7 @@ JointOutput NeuroPid::step_beside(const JointInput& in, double u_offset) {
   // 6. Gain adaptation (16) unless the stop rule holds.
   const bool active = model_ok && finite(e_u_star) && stop_rule_allows(tracking_next, error, e_m);
   if (active) adapt_gains(e_u_star, h);
+  if (params_.gain_leak_time_s > 0.0) leak_gains();
   adapting_ = active;
 
   q_hat_prev_ = model_ok ? p.q_hat_next : in.q + in.qdot * params_.dt;

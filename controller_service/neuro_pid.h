@@ -98,6 +98,7 @@ class NeuroPid final : public StatefulController<NeuroPid> {
   }
 
   void learn_model(double e_m);
+  void leak_gains();  // σ-modification toward K0 (NeuroPidParams::gain_leak_time_s)
   void adapt_gains(double e_u_star_units, const PidLaw::Regressor& h);
   bool stop_rule_allows(double tracking_next, double error, double e_m) const;
 

@@ -41,6 +41,11 @@ NeuroPidParams NeuroPidParams::normalized() {
   p.normalized_units = true;
   p.surface_per_step = true;
   p.alpha_u = 2e-2;  // re-tuned for normalized units (the paper's 8e-3 is ablated in method.md)
+  // Un-learning (issue 19): gains beyond 2 K0 (θ > M0 = 1) leak back at up to 1/s. Over 48 s of
+  // nominal running K1 then stays near 2.1 K0 instead of reaching the 4 K0 bound; after a 32 kg
+  // drop it comes down from 2.8 to 2.1 K0 within 4 s (docs/method.md).
+  p.gain_leak_time_s = 1.0;
+  p.gain_leak_free = 1.0;
   return p;
 }
 
@@ -67,6 +72,11 @@ void NeuroPidParams::validate() const {
   require(std::isfinite(theta_min) && theta_min > -1.0, "theta_min", "finite and > -1", theta_min);
   require(std::isfinite(theta_max) && theta_max > theta_min, "theta_max", "finite and > theta_min",
           theta_max);
+  require(std::isfinite(gain_leak_time_s) && gain_leak_time_s >= 0.0, "gain_leak_time_s",
+          "finite and >= 0", gain_leak_time_s);
+  require(gain_leak_time_s == 0.0 || gain_leak_time_s >= dt, "gain_leak_time_s",
+          "0 (none) or at least dt", gain_leak_time_s);
+  require(positive(gain_leak_free), "gain_leak_free", "finite and > 0", gain_leak_free);
   require(positive(init_weight_scale), "init_weight_scale", "finite and > 0", init_weight_scale);
 }
 

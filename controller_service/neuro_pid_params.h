@@ -69,14 +69,20 @@ struct NeuroPidParams {
   Sensitivity sensitivity = Sensitivity::kNetwork;
   StopRule stop_rule = StopRule::kPaper;
   Takeover takeover = Takeover::kFreeze;
-  bool normalized_units = false;   // errors, inputs and gains in the units below instead of SI
-  bool surface_per_step = false;   // ė in eqs. 13-14 per step (T = 1) instead of per second (dt)
-  double error_scale = 0.01;       // [rad] one unit of tracking error (normalized units)
-  double output_scale = 1e-4;      // [rad] one unit of network output (kResidual)
-  double qdot_scale = 5.0;         // [rad/s] one unit of q̇ at the network input (normalized)
-  double q_scale = 3.14159;        // [rad] one unit of q at the network input (normalized)
-  double theta_min = -0.5;         // projection of θ (kRelative): K between 0.5 K0 ...
-  double theta_max = 3.0;          // ... and 4 K0
+  bool normalized_units = false;  // errors, inputs and gains in the units below instead of SI
+  bool surface_per_step = false;  // ė in eqs. 13-14 per step (T = 1) instead of per second (dt)
+  double error_scale = 0.01;      // [rad] one unit of tracking error (normalized units)
+  double output_scale = 1e-4;     // [rad] one unit of network output (kResidual)
+  double qdot_scale = 5.0;        // [rad/s] one unit of q̇ at the network input (normalized)
+  double q_scale = 3.14159;       // [rad] one unit of q at the network input (normalized)
+  double theta_min = -0.5;        // projection of θ (kRelative): K between 0.5 K0 ...
+  double theta_max = 3.0;         // ... and 4 K0
+  // Switching σ-modification of the gain adaptation (Ioannou and Kokotovic), each step, per gain
+  // s with relative offset θ_s = K_s/K0_s − 1: θ_s −= dt σ_s θ_s, σ_s = 0 while |θ_s| <= M0,
+  // rising linearly to σ0 = 1/τ_σ at 2 M0 and σ0 beyond. The learning within M0 is eq. 16's;
+  // beyond, what the arm no longer needs is un-learned and the drift is bounded.
+  double gain_leak_time_s = 0.0;   // τ_σ [s]; 0: no leakage (the paper's eq. 16)
+  double gain_leak_free = 1.0;     // M0: |θ_s| up to this is left alone
   double init_weight_scale = 0.1;  // initial weights ~ U(-s, s)
   std::uint64_t seed = 1;          // initial weights
 

@@ -337,6 +337,43 @@ TEST(NeuroPidGuardTest, OutputsStayFiniteOverARunNormalized) {
 // ---------------------------------------------------------------------------------------------
 // Gain adaptation, eq. 16.
 
+TEST(NeuroPidGainTest, GainsBeyondTheFreeBandLeakBackToIt) {
+  // The normalized preset's switching σ-modification: on the step reference above, the
+  // adaptation drives θ beyond M0 = 1; held still on its reference afterwards (ε = 0, so what the
+  // adaptation still does comes from the error sum only), every θ_s ends within 2 % of M0 or
+  // inside it, whatever it was. The same run without leakage keeps a gain at 4 K0.
+  NeuroPidParams p = normalized();
+  ASSERT_EQ(p.gain_leak_time_s, 1.0);
+  ASSERT_EQ(p.gain_leak_free, 1.0);
+  p.stop_rule = StopRule::kNever;
+  NeuroPid np(p);
+  SyntheticJoint joint;
+  double theta_peak = 0.0;
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    JointInput in = joint.input(k);
+    in.q_d = k < 500 ? 0.5 : -0.5;
+    in.q_d_next = k + 1 < 500 ? 0.5 : -0.5;
+    joint.apply(np.step(in).u);
+    theta_peak = std::max(theta_peak, np.learned().theta.maxCoeff());
+  }
+  ASSERT_GT(theta_peak, 1.5);  // the adaptation went beyond the free band
+  // Without leakage the same run keeps its gains at the bound (the previous test's).
+  for (std::uint64_t k = 0; k < 5000; ++k) np.step(constant_plant());  // 10 s on the reference
+  EXPECT_LE(np.learned().theta.cwiseAbs().maxCoeff(), 1.02);
+  p.gain_leak_time_s = 0.0;
+  NeuroPid unleaked(p);
+  SyntheticJoint twin;
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    JointInput in = twin.input(k);
+    in.q_d = k < 500 ? 0.5 : -0.5;
+    in.q_d_next = k + 1 < 500 ? 0.5 : -0.5;
+    twin.apply(unleaked.step(in).u);
+  }
+  for (std::uint64_t k = 0; k < 5000; ++k) unleaked.step(constant_plant());
+  EXPECT_EQ(unleaked.learned().theta.maxCoeff(), p.theta_max);
+  EXPECT_EQ(np.guard_events(), 0u);
+}
+
 TEST(NeuroPidGainTest, RelativeGainsStayWithinTheProjectionBounds) {
   // Descent sign, relative gains K = K0 ⊙ (1 + θ), adapting at every step (stop rule never) on
   // ±0.5 rad reference steps: θ is driven into both bounds (the projection must act) and never
@@ -345,6 +382,7 @@ TEST(NeuroPidGainTest, RelativeGainsStayWithinTheProjectionBounds) {
   ASSERT_EQ(p.gain_sign, GainSign::kDescent);
   ASSERT_EQ(p.gain_form, GainForm::kRelative);
   p.stop_rule = StopRule::kNever;
+  p.gain_leak_time_s = 0.0;  // the projection alone (the leakage is the next test's)
   NeuroPid np(p);
   SyntheticJoint joint;
   bool hit_min = false, hit_max = false;
