@@ -101,6 +101,9 @@ target_compile_definitions(shipped_scenarios_test PRIVATE ARMLOOP_SOURCE_DIR="${
 armloop_test(learning_goal_test SOURCES supervisor/learning_goal_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(learning_goal_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+armloop_test(payload_grid_test SOURCES supervisor/payload_grid_test.cc
+             DEPS armloop::supervisor_io LABELS regression)
+target_compile_definitions(payload_grid_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 armloop_test(feedforward_goal_test SOURCES supervisor/feedforward_goal_test.cc
              DEPS armloop::supervisor_io LABELS regression)
 target_compile_definitions(feedforward_goal_test PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
