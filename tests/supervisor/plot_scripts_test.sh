@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Checks supervisor/plot_run.py and supervisor/compare_runs.py on synthetic run directories:
+# Checks supervisor/plot_run.py, compare_runs.py and plot_gains.py on synthetic run directories:
 # the figures are written as PNG files, n joints work, bad input exits 2 naming the file, and a
 # missing matplotlib skips the figures with exit 0.
 # Usage: plot_scripts_test.sh SOURCE_ROOT
@@ -87,6 +87,17 @@ done
   || fail "compare_runs.py failed"
 is_png "$tmp/overlay.png" || fail "overlay.png missing or not a PNG"
 grep -qx "$tmp/overlay.png" "$tmp/out.txt" || fail "overlay.png path not printed"
+
+# Gains of several runs overlaid (plot_gains.py): a label may hold "="; bad input exits 2 naming it.
+plot_gains="$src/supervisor/plot_gains.py"
+"$py" "$plot_gains" "$tmp/gains-overlay.png" "a (τ = 1)=$tmp/neuro" "b=$tmp/fixed" > "$tmp/out.txt" \
+  || fail "plot_gains.py failed"
+is_png "$tmp/gains-overlay.png" || fail "gains-overlay.png missing or not a PNG"
+grep -qx "$tmp/gains-overlay.png" "$tmp/out.txt" || fail "gains-overlay.png path not printed"
+rc=0; "$py" "$plot_gains" "$tmp/x.png" "$tmp/neuro" 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "expected LABEL=RUN_DIR" "$tmp/err.txt" || fail "plot_gains without a label: exit $rc"
+rc=0; "$py" "$plot_gains" "$tmp/x.png" "a=$tmp/neuro" "b=$tmp/three" 2> "$tmp/err.txt" || rc=$?
+[[ $rc -eq 2 ]] && grep -q "3 joints" "$tmp/err.txt" || fail "plot_gains across joint counts: exit $rc"
 
 # Event labels stay readable (issue 21): a 2-link run with a burst of safe-hold transitions (lost,
 # handover, live every 0.05-0.12 s) and a payload event. In every figure with labels, no two labels
