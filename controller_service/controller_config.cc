@@ -19,6 +19,7 @@ using contract::ParamSpec;
 
 // The parameters this file reads (controller_params.h).
 const ParamSpec& kOmega = params::kPidGains["omega_rad_s"];
+const ParamSpec& kDesignInertia = params::kPidGains["design_inertia"];
 const ParamSpec& kInertia = params::kPidGains["nominal_inertia"];
 const ParamSpec* const kGain[3] = {&params::kPidGains["k1"], &params::kPidGains["k2"],
                                    &params::kPidGains["k3"]};
@@ -196,7 +197,12 @@ class JointResolver {
                                        ControllerSpec& spec) const {
     const ParamReader rd = reader(g, gp);
     const double omega = rd.read<double>(kOmega);
-    const double inertia = rd.get<double>(kInertia).value_or(b_.nominal_inertia[j_]);
+    const std::string from = rd.read<std::string>(kDesignInertia);
+    if (from != "start" && from != "heaviest") {
+      rd.fail(kDesignInertia, "unknown value '" + from + "' (start or heaviest)");
+    }
+    const double inertia = rd.get<double>(kInertia).value_or(
+        from == "heaviest" ? b_.heaviest_inertia[j_] : b_.nominal_inertia[j_]);
     rd.check(kInertia, inertia);  // the file's, or the computed default
     PidGains k = triple_pole_gains(inertia, omega, b_.dt());
     spec.design = {inertia, omega, false};

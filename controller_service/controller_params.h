@@ -53,6 +53,11 @@ inline constexpr ParamSpec kPidGainsSpecs[] = {
      "K2, on Σ ε(l): overrides the pole placement", "K2", "eq. 3"},
     {"k3", PT::kDouble, computed("−3 J ω / dt"), kNoBound, kNoBound, "N·m/rad",
      "K3, on ε(k) − ε(k−1): overrides the pole placement", "K3", "eq. 3"},
+    {"design_inertia", PT::kString, dflt_str("start"), kNoBound, kNoBound, "",
+     "the J of the pole placement when nominal_inertia is not set: start, the default above; "
+     "heaviest, the largest M_jj along the reference over the scenario's payloads (no pose or "
+     "payload then makes the joint heavier than its gains assume: Routh's bound, docs/method.md)",
+     "", "", "start or heaviest"},
 };
 inline constexpr ParamTable kPidGains = contract::param_table(
     "armloop.scenario.PidGains", "controller_service/controller_config.cc", kPidGainsSpecs);

@@ -1,7 +1,9 @@
 #include "run_contract/run_basics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "common/errors.h"
 #include "plant_service/arm_dynamics.h"
@@ -41,6 +43,33 @@ static_assert(kMaxCommandDelaySteps == 256, "say the new limit in delay_s's rule
 static_assert(kMaxRecordJointSteps == 4'000'000,
               "say the new limit in duration_s's rule (run_params.h)");
 constexpr double kNoDuration = std::numeric_limits<double>::quiet_NaN();
+
+// RunBasics::heaviest_inertia. The payloads as written (the plant's part validates them; a value
+// that is not finite and >= 0 is left out here).
+JointVector heaviest_inertia(const RunBasics& b, const pb::Scenario& s) {
+  std::vector<double> payloads{0.0};
+  const auto add = [&](double kg) {
+    if (std::isfinite(kg) && kg >= 0.0) payloads.push_back(kg);
+  };
+  add(s.arm().initial_payload_kg());
+  for (const pb::Event& e : s.events()) {
+    if (e.has_payload()) add(e.payload().mass_kg());
+  }
+  const plant::ArmDynamics arm(b.arm);
+  const int n = b.joint_count();
+  JointVector heaviest = JointVector::Zero(n);
+  JointVector q;
+  const double duration = static_cast<double>(b.steps) * b.dt();
+  for (double t = 0.0;; t = std::min(duration, t + 0.1)) {
+    b.reference.position(t, q);
+    for (const double kg : payloads) {
+      const JointMatrix m = arm.mass_matrix(q, kg);
+      for (int j = 0; j < n; ++j) heaviest[j] = std::max(heaviest[j], m(j, j));
+    }
+    if (t >= duration) break;
+  }
+  return heaviest;
+}
 
 plant::ArmParams resolve_arm(const pb::Scenario& s, const FieldCheck& r) {
   plant::ArmParams params;
@@ -215,6 +244,7 @@ RunBasics resolve_basics(const ScenarioSource& source) {
     b.nominal_inertia[j] =
         s.arm().links_size() == 0 ? plant::kPaperNominalInertia[j] : m_start(j, j);
   }
+  b.heaviest_inertia = heaviest_inertia(b, s);
   b.plant_state_readers = 1 + centralized_joints(s, n);
 
   const pb::Faults& f = s.faults();

@@ -66,6 +66,10 @@ struct RunBasics {
   // the paper's (10, 2) kg·m² for its arm, else M_jj(q_d(0)), the inertia joint j feels at the
   // start pose with the other joints held.
   JointVector nominal_inertia;
+  // Per joint, the largest M_jj along the reference (sampled every 0.1 s over the run) at any of
+  // the scenario's payloads (the initial one, each event's): what `design_inertia: "heaviest"`
+  // places the gains on.
+  JointVector heaviest_inertia;
   // How many readers of the whole arm's state (PlantState) a run has: the recorder, and each
   // joint whose controller is centralized (computed torque). The plant waits for them all.
   int plant_state_readers = 1;

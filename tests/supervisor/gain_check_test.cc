@@ -118,6 +118,36 @@ TEST(GainCheck, HandSetGainsAreCheckedButNoOmegaIsSearched) {
   EXPECT_THAT(describe_unstable_gains(r, cfg), HasSubstr("set by hand"));
 }
 
+TEST(GainCheck, TheHeaviestDesignPlacesTheGainsOnTheLargestDiagonalInertia) {
+  // design_inertia "heaviest" (the controller's own resolution, run_contract) against the
+  // check's inertia table (computed apart, supervisor/loop_stability.cc).
+  const RunConfig cfg = parse_scenario(
+      text_of("arm3-payload-fixed_pid"), "h.textproto", std::nullopt, [](scenario::Scenario& s) {
+        for (auto& c : *s.mutable_controller()) {
+          c.mutable_fixed_pid()->mutable_gains()->set_design_inertia("heaviest");
+        }
+      });
+  const GainCheckReport r = check_gains(cfg, 0.1);
+  ASSERT_TRUE(r.stable());
+  for (int j = 0; j < cfg.joint_count(); ++j) {
+    const double max = r.inertia[static_cast<std::size_t>(j)].diagonal_max;
+    EXPECT_NEAR(cfg.controllers[static_cast<std::size_t>(j)].design.inertia, max, 1e-9 * max) << j;
+    EXPECT_GT(max, cfg.nominal_inertia[j]) << j;  // heavier than at the start pose (the payload)
+  }
+  try {
+    parse_scenario(text_of("arm3-payload-fixed_pid"), "h.textproto", std::nullopt,
+                   [](scenario::Scenario& s) {
+                     for (auto& c : *s.mutable_controller()) {
+                       c.mutable_fixed_pid()->mutable_gains()->set_design_inertia("lightest");
+                     }
+                   });
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(),
+                HasSubstr("design_inertia: unknown value 'lightest' (start or heaviest)"));
+  }
+}
+
 TEST(GainCheck, AnUnknownModeIsRefused) {
   try {
     parse_scenario(text_of("payload"), "p.textproto", std::nullopt,

@@ -5,12 +5,11 @@
 // 1 kg tool link and drive its distal joints into their torque limits; docs/method.md). Every
 // point runs to its end with verdict ok under one expectation, every joint within 0.05 rad after
 // the transient, and within its torque limit; or, where the load-time gain check finds the loops
-// unstable, it is refused and the test says which point and why:
-//   - 2 links, scale 0.5, 32 kg: joint 2's inertia with the payload is 9 times the one its gains
-//     were placed on, Routh's bound for a triple-pole PID (docs/method.md);
-//   - 6 links, scale 0.5, 4 kg: a slow mode led by joint 5 (radius 1.002); run anyway it does not
-//     diverge (65 mrad, joints 4 and 5 at their limits): the frozen-time check is conservative
-//     there.
+// unstable, it is refused, and the test says which point and why: on 2 links at scale 0.5 with
+// 32 kg, joint 2's inertia with the payload is 9 times the one its gains were placed on (the
+// paper-arm scenarios design on M_jj(q_d(0))), Routh's bound for a triple-pole PID
+// (docs/method.md). The 6-link scenarios place their gains on each joint's heaviest inertia
+// (design_inertia "heaviest"), so no point of theirs is refused.
 // A mass scale multiplies every link's mass and, on the 6-link arm, its drives' torque limits.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -88,14 +87,14 @@ TEST_P(PayloadGridTest, RunsOkOrIsRefusedForTheReasonItSays) {
     return parse_scenario(contract::read_scenario_text(path), path, std::nullopt,
                           [&](scenario::Scenario& s) { make_point(s, scale, payload, two); });
   };
-  const bool refused = scale == 0.5 && payload_index == 3;
+  const bool refused = !six && scale == 0.5 && payload_index == 3;
   if (refused) {
     try {
       load();
       FAIL() << "not refused";
     } catch (const ConfigError& e) {
       EXPECT_THAT(e.what(), HasSubstr("the PID gains are unstable"));
-      EXPECT_THAT(e.what(), HasSubstr(six ? "a mode led by joint 5" : "a mode led by joint 2"));
+      EXPECT_THAT(e.what(), HasSubstr("a mode led by joint 2"));
     }
     return;
   }
