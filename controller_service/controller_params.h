@@ -149,7 +149,7 @@ inline constexpr ParamSpec kNeuroPidScaleSpecs[] = {
     {"gain_leak_time_s", PT::kDouble, preset(0, "1"), ge(0), kNoBound, "s",
      "switching σ-modification: a gain whose offset |K/K0 − 1| is beyond gain_leak_free is "
      "pulled back toward K0 at up to 1/gain_leak_time_s (un-learning, bounded drift); 0: none",
-     "τ_σ", "", "0, or at least dt"},
+     "τ_σ", "", "0, or at least 10 dt"},
     {"gain_leak_free", PT::kDouble, preset(1), gt(0), kNoBound, "",
      "the offset |K/K0 − 1| within which the leakage leaves a gain alone", "M_0"},
 };

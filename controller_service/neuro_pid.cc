@@ -153,12 +153,13 @@ void NeuroPid::leak_gains() {
                              : learned_.theta[s];
     const double a = std::abs(theta);
     if (a <= m0) continue;
+    // Toward 0 by at most a tenth per step (τ_σ >= 10 dt): never across it.
     const double next = theta * (1.0 - step_max * std::min(1.0, a / m0 - 1.0));
     if (params_.gain_form == GainForm::kAbsolute) {
       learned_.gains[s] = k0 * (1.0 + next);
-    } else {
-      learned_.theta[s] = next;
-      learned_.gains[s] = k0 * (1.0 + next);
+    } else {  // within the projection's [theta_min, theta_max], as the update keeps it
+      learned_.theta[s] = std::clamp(next, params_.theta_min, params_.theta_max);
+      learned_.gains[s] = k0 * (1.0 + learned_.theta[s]);
     }
   }
 }

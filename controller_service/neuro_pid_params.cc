@@ -74,8 +74,8 @@ void NeuroPidParams::validate() const {
           theta_max);
   require(std::isfinite(gain_leak_time_s) && gain_leak_time_s >= 0.0, "gain_leak_time_s",
           "finite and >= 0", gain_leak_time_s);
-  require(gain_leak_time_s == 0.0 || gain_leak_time_s >= dt, "gain_leak_time_s",
-          "0 (none) or at least dt", gain_leak_time_s);
+  require(gain_leak_time_s == 0.0 || gain_leak_time_s >= 10.0 * dt, "gain_leak_time_s",
+          "0 (none) or at least 10 dt (a gentle pull, not a reset)", gain_leak_time_s);
   require(positive(gain_leak_free), "gain_leak_free", "finite and > 0", gain_leak_free);
   require(positive(init_weight_scale), "init_weight_scale", "finite and > 0", init_weight_scale);
 }

@@ -44,8 +44,8 @@ struct NeuroPidParams {
   PidGains initial_gains = PidGains::Zero();  // K0: eq. 3's gains at k = 0 (fixed_pid's gains)
   double nominal_inertia = 10.0;  // J [kg·m²]: scales of the normalized variant, kNominal
   double dt = 0.002;              // [s]
-  // |u| limit [N·m] (the scenario's torque_limit): no integration while u is beyond it and the
-  // error pushes further (anti-windup; the paper has no limit). None: no limit.
+  // |u| limit [N·m] (its joint's: RunBasics::torque_limit_of): no integration while u is beyond it
+  // and the error pushes further (anti-windup; the paper has no limit). None: no limit.
   std::optional<double> torque_limit;
 
   // Section V's constants.

@@ -4,14 +4,15 @@
 // each sample and the id of the writer that sent it.
 //
 // A command is applied only if it is of this run, for a joint 1..n, finite, within the torque
-// limit (the scenario's, else kHardTorqueLimit), for the right step (lockstep: the step the plant
-// waits for; freerun: not newer than the plant's step, not older than the joint's last applied
-// one), and from the writer that owns the joint: the one the supervisor named in the ownership
-// handshake (assign(); docs/faults.md, "Ownership"). A joint nobody was assigned accepts nothing;
-// a lost joint stays its owner's (its controller may come back) until the supervisor assigns it
-// to a restarted controller's writer.
+// limit (its joint's in the scenario, else kHardTorqueLimit), for the right step (lockstep: the
+// step the plant waits for; freerun: not newer than the plant's step, not older than the joint's
+// last applied one), and from the writer that owns the joint: the one the supervisor named in the
+// ownership handshake (assign(); docs/faults.md, "Ownership"). A joint nobody was assigned accepts
+// nothing; a lost joint stays its owner's (its controller may come back) until the supervisor
+// assigns it to a restarted controller's writer.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -44,10 +45,10 @@ class CommandGate {
               const std::vector<std::optional<double>>& torque_limits, bool freerun);
   // The same limit on every joint.
   CommandGate(int joints, std::uint64_t run_id, std::optional<double> torque_limit, bool freerun)
-      : CommandGate(
-            joints, run_id,
-            std::vector<std::optional<double>>(static_cast<std::size_t>(joints), torque_limit),
-            freerun) {}
+      : CommandGate(joints, run_id,
+                    std::vector<std::optional<double>>(
+                        static_cast<std::size_t>(std::clamp(joints, 0, kMaxJoints)), torque_limit),
+                    freerun) {}
 
   // Checks a command (joint 1-based, as on the wire) against plant step k. On acceptance the
   // step becomes the joint's last applied one.

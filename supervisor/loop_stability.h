@@ -2,14 +2,17 @@
 // (issue 19; docs/method.md, "Gains and the arm's effective inertia").
 //
 // Every joint runs the discrete PID of eq. (3) on its own error, u_j(k) = K1 ε_j(k) + K2 Σε_j +
-// K3 Δε_j, at the plant's step dt, the torque held over the step (lockstep: u(k) from q(k)). Around
-// the reference (q_d, q̇_d, q̈_d at time t, payload p) the arm is linearized,
+// K3 Δε_j, at the plant's step dt, the torque held over the step (lockstep: u(k) from q(k)). At
+// rest at the reference's pose q_d(t), held by the gravity torque, with payload p, the arm is
+// linearized,
 //   δẋ = A δx + B δu,   x = (q, q̇),   A = ∂f/∂x, B = ∂f/∂τ = M⁻¹,   f: forward dynamics,
-// (central differences of plant::ArmDynamics::acceleration: gravity's stiffness, Coriolis and
-// friction included), discretized exactly with the torque held (zero-order hold), and closed with
-// every joint's PID: a 4n-state linear map z(k+1) = Φ_cl z(k), z = (δq(k), δq̇(k), Σ_{l<k} ε(l),
-// ε(k-1)). The loops are called stable when its spectral radius is below 1 at every sampled time
-// and payload ("frozen time": a necessary check, not a proof for the time-varying arm).
+// (central differences of plant::ArmDynamics::acceleration: gravity's stiffness and friction; the
+// motion's Coriolis and ∂M/∂q·q̈_d terms are left out, docs/method.md), discretized exactly with
+// the torque held (zero-order hold), and closed with every joint's PID: a 4n-state linear map
+// z(k+1) = Φ_cl z(k), z = (δq(k), δq̇(k), Σ_{l<k} ε(l), ε(k-1)). The loops are called stable when
+// its spectral radius is below 1 at every sampled time and payload. Frozen time: a heuristic,
+// neither necessary nor sufficient for the moving arm, and on the cautious side where measured (a
+// refused point can run without diverging, docs/method.md).
 //
 // Pure: no I/O, no DDS; deterministic.
 #pragma once

@@ -171,7 +171,8 @@ void take_scenarios(fdds::DataReader* r, TopView& v) {
     try {
       v.cfg = parse_scenario(
           sc.scenario_text(), sc.source_path(),
-          sc.seed_override() ? std::optional<std::uint64_t>(sc.seed()) : std::nullopt);
+          sc.seed_override() ? std::optional<std::uint64_t>(sc.seed()) : std::nullopt, nullptr,
+          GainCheckOnLoad::kSkip);  // the bench's own supervisor checked it
     } catch (const std::exception&) {
       v.cfg.reset();  // shown without the error column
     }

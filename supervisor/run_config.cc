@@ -102,7 +102,7 @@ std::string RunConfig::controller_label() const {
   return label;
 }
 
-RunConfig resolve_run_config(const contract::ScenarioSource& source) {
+RunConfig resolve_run_config(const contract::ScenarioSource& source, GainCheckOnLoad gains) {
   RunConfig cfg;
   static_cast<contract::RunBasics&>(cfg) = contract::resolve_basics(source);
   cfg.plant = plant::resolve_plant_config(source, cfg);
@@ -114,7 +114,7 @@ RunConfig resolve_run_config(const contract::ScenarioSource& source) {
   cfg.transient_s = rd.read<double>(kTransient);
   cfg.settle_band_rad = rd.read<double>(kSettleBand);
   cfg.expect = resolve_expectations(source, cfg);
-  check_run_gains(source, cfg);
+  if (gains == GainCheckOnLoad::kCheck) check_run_gains(source, cfg);
   return cfg;
 }
 
@@ -124,8 +124,9 @@ RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> se
 
 RunConfig parse_scenario(const std::string& text, const std::string& path,
                          std::optional<std::uint64_t> seed,
-                         const std::function<void(scenario::Scenario&)>& edit) {
-  return resolve_run_config(contract::ScenarioSource::parse(text, path, seed, edit));
+                         const std::function<void(scenario::Scenario&)>& edit,
+                         GainCheckOnLoad gains) {
+  return resolve_run_config(contract::ScenarioSource::parse(text, path, seed, edit), gains);
 }
 
 }  // namespace armloop::supervisor

@@ -34,8 +34,14 @@ struct RunConfig : contract::RunBasics {
   std::string controller_label() const;  // one label, or "a,b" when joints differ
 };
 
+// Whether resolving a scenario also checks its PID gains' stability (gain_check.h): what starts
+// a run does; what only reads a run already made (recover, the monitor) does not, so that a run
+// recorded before a scenario became refused can still be read.
+enum class GainCheckOnLoad { kCheck, kSkip };
+
 // Resolves every part and validates. Throws ConfigError "file:line: path: reason".
-RunConfig resolve_run_config(const contract::ScenarioSource& source);
+RunConfig resolve_run_config(const contract::ScenarioSource& source,
+                             GainCheckOnLoad gains = GainCheckOnLoad::kCheck);
 
 // Reads and resolves a scenario file. seed: when set, replaces the file's seed (initial weights,
 // measurement noise): what `armloop run --seed` uses for seed studies without editing the file.
@@ -45,6 +51,7 @@ RunConfig load_scenario(const std::string& path, std::optional<std::uint64_t> se
 // `edit`, when given, changes the parsed scenario before it is resolved (a sweep's grid point).
 RunConfig parse_scenario(const std::string& text, const std::string& path,
                          std::optional<std::uint64_t> seed = std::nullopt,
-                         const std::function<void(scenario::Scenario&)>& edit = nullptr);
+                         const std::function<void(scenario::Scenario&)>& edit = nullptr,
+                         GainCheckOnLoad gains = GainCheckOnLoad::kCheck);
 
 }  // namespace armloop::supervisor

@@ -32,7 +32,8 @@ Recovered recover_run(const std::string& dir) {
   }
   RunConfig cfg;
   try {
-    cfg = parse_scenario(info.scenario_text, info.source_path, info.seed_override);
+    cfg = parse_scenario(info.scenario_text, info.source_path, info.seed_override, nullptr,
+                         GainCheckOnLoad::kSkip);  // the run is made: read it as it was
   } catch (const ConfigError& e) {
     throw InputError(pb + ": the run's scenario: " + e.what());
   }

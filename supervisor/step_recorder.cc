@@ -11,15 +11,32 @@
 
 namespace armloop::supervisor {
 
+namespace {
+
+// The spec with its joint count checked (the recorder's own message) and no torque limits meaning
+// none on every joint.
+RecorderSpec checked(RecorderSpec spec) {
+  if (spec.joints < 1 || spec.joints > kMaxJoints) {
+    throw ConfigError("step recorder: joints must be 1.." + std::to_string(kMaxJoints) + ", got " +
+                      std::to_string(spec.joints));
+  }
+  if (spec.torque_limits.empty()) {
+    spec.torque_limits.assign(static_cast<std::size_t>(spec.joints), std::nullopt);
+  }
+  return spec;
+}
+
+}  // namespace
+
 StepRecorder::StepRecorder(const RecorderSpec& spec, contract::Reference reference,
                            RecordSink& sink)
-    : spec_(spec),
-      n_(spec.joints),
+    : spec_(checked(spec)),
+      n_(spec_.joints),
       reference_(std::move(reference)),
       sink_(&sink),
       // Enough for the detection window after a step (held_at), never more than the run's steps.
       window_(std::min(std::max(spec.window, spec.loss_after_steps + 4), spec.steps + 1)),
-      gate_(spec.joints, spec.run_id, spec.torque_limits, true),
+      gate_(spec_.joints, spec_.run_id, spec_.torque_limits, true),
       blank_(joint_row(0, 0, 0, 0, 0, controller::kNoValue, controller::JointOutput{})) {
   if (n_ < 1 || n_ > kMaxJoints) {
     throw ConfigError("step recorder: joints must be 1.." + std::to_string(kMaxJoints) + ", got " +
