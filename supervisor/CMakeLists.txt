@@ -15,9 +15,9 @@ armloop_library(supervisor_core
 # Files: run directories, reports, record diffs, sweeps.
 armloop_library(supervisor_io
   SOURCES run_writer.cc record_stream.cc run_recover.cc run_summary.cc run_report.cc run_finish.cc
-          step_progress.cc record_diff.cc sweep.cc
+          step_progress.cc record_diff.cc sweep.cc worker_pool.cc inprocess_run.cc
   HEADERS run_writer.h record_stream.h run_recover.h run_summary.h run_report.h run_finish.h
-          step_progress.h record_diff.h sweep.h
+          step_progress.h record_diff.h sweep.h worker_pool.h inprocess_run.h
   PUBLIC_DEPS supervisor_core
   PRIVATE_DEPS OpenSSL::Crypto spdlog::spdlog Threads::Threads)
 target_compile_definitions(supervisor_io PRIVATE
@@ -64,3 +64,22 @@ target_link_libraries(armloop-bench-inprocess PRIVATE supervisor_io supervisor_c
                       benchmark::benchmark)
 target_compile_definitions(armloop-bench-inprocess PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 armloop_warnings(armloop-bench-inprocess)
+
+# The Python API (docs/python.md): required where the tests are built (they run it), optional
+# elsewhere (the container image builds the services only). For Debian's python3, which has
+# numpy, whatever python3 comes first on the PATH (a pyenv's may lack it).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+if(ARMLOOP_BUILD_TESTS)
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+else()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG)
+endif()
+if(pybind11_FOUND AND Python_FOUND)
+  add_subdirectory(python)
+else()
+  message(STATUS "armloop: pybind11 or Python's headers not found: the Python module is not built")
+endif()

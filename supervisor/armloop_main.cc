@@ -31,6 +31,7 @@
 #include "controller_service/neuro_pid.h"
 #include "run_contract/scenario_file.h"
 #include "supervisor/gain_check.h"
+#include "supervisor/inprocess_run.h"
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/launcher.h"
 #include "supervisor/metrics.h"
@@ -50,8 +51,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace armloop;
 
-int run_command(const std::string& scenario_path, const std::string& mode, std::string out_dir,
-                bool figures, std::optional<std::uint64_t> seed, bool probe) {
+int run_command(const std::string& scenario_path, std::string out_dir, bool figures,
+                std::optional<std::uint64_t> seed, bool probe) {
   supervisor::RunConfig cfg;
   try {
     cfg = supervisor::load_scenario(scenario_path, seed);
@@ -67,52 +68,27 @@ int run_command(const std::string& scenario_path, const std::string& mode, std::
     return cli::kExitUsage;
   }
 
-  supervisor::ControllerSet controllers;
+  supervisor::StepProgress progress(
+      cfg.steps, supervisor::StepProgress::for_stderr(supervisor::StepProgress::Output::kNone));
+  supervisor::InProcessRunOptions options;
+  options.out_dir = out_dir;
+  options.figures = figures;
+  options.probe = probe;
+  options.print_summary = true;
+  options.progress = [&](std::uint64_t k) { progress.reached(k); };
   try {
-    controllers = controller::build_controllers(cfg, cfg.controllers);
+    const supervisor::InProcessRun run = supervisor::run_scenario_inprocess(cfg, options);
+    progress.reached(cfg.steps);
+    return supervisor::verdict_exit_code(run.verdict.status);
   } catch (const ConfigError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";  // it names the scenario's line
     return cli::kExitUsage;
-  } catch (const std::exception& e) {
-    std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
-    return cli::kExitUsage;
-  }
-
-  if (!cfg.fault_script.empty()) {
-    spdlog::warn(
-        "{}: faults.script ({} faults) applies to distributed runs only (there are no "
-        "processes to kill in-process): ignored",
-        scenario_path, cfg.fault_script.size());
-  }
-  supervisor::RunRecord record;
-  supervisor::InProcessOptions options;
-  options.true_sensitivity = probe;
-  supervisor::StepProgress progress(
-      cfg.steps, supervisor::StepProgress::for_stderr(supervisor::StepProgress::Output::kNone));
-  options.progress = [&](std::uint64_t k) { progress.reached(k); };
-  const auto start = std::chrono::steady_clock::now();
-  supervisor::run_inprocess(cfg, controllers, record, options);
-  progress.reached(cfg.steps);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  supervisor::RunTiming timing;
-  timing.wall_time_s = wall;
-  timing.steps_per_second = static_cast<double>(record.steps.size()) / wall;
-  const auto save_weights = [&](const std::string& dir) {
-    for (int i = 0; i < cfg.joint_count(); ++i) {
-      const std::string saved = controller::save_controller_weights(
-          cfg.name, cfg.controllers[static_cast<std::size_t>(i)], i,
-          *controllers[static_cast<std::size_t>(i)], dir);
-      if (!saved.empty()) spdlog::info("joint {}: weights saved to {}", i + 1, saved);
-    }
-  };
-  try {
-    const supervisor::Verdict verdict =
-        supervisor::finish_run(out_dir, cfg, mode, record, timing, {}, figures, save_weights);
-    return supervisor::verdict_exit_code(verdict.status);
   } catch (const InputError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
     return cli::kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
+    return cli::kExitUsage;
   }
 }
 
@@ -362,6 +338,6 @@ int main(int argc, char** argv) {
     o.realtime = realtime;
     return supervisor::launch_distributed(o);
   }
-  if (*run) return run_command(scenario, mode, out, !no_figures, seed, !no_probe);
+  if (*run) return run_command(scenario, out, !no_figures, seed, !no_probe);
   return compare_command(runs, plot);
 }

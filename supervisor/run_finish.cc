@@ -9,13 +9,14 @@ namespace armloop::supervisor {
 
 Verdict finish_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
                    const RunRecord& record, const RunTiming& timing, const RunEnd& end,
-                   bool figures, const std::function<void(const std::string& dir)>& save_weights) {
+                   bool figures, const std::function<void(const std::string& dir)>& save_weights,
+                   bool print) {
   const RunMetrics metrics = compute_metrics(cfg, record);
   const Verdict verdict = judge_run(cfg, record, metrics, timing, end);
   write_run(dir, cfg, mode, record, metrics, timing, verdict);
   save_weights(dir);
   if (figures) draw_figures(dir);
-  print_summary(cfg, record.steps.size(), metrics, timing, verdict, dir);
+  if (print) print_summary(cfg, record.steps.size(), metrics, timing, verdict, dir);
   return verdict;
 }
 

@@ -19,10 +19,11 @@ namespace armloop::supervisor {
 // directory `dir` (run_writer.h), calls `save_weights(dir)` (in-process: from the controllers;
 // distributed: the checkpoints received), draws the figures if asked and prints the summary with
 // the verdict. Returns the verdict (its exit code is the run's). Throws InputError naming a file
-// that cannot be written (before the figures).
+// that cannot be written (before the figures). `print`: the summary on stdout.
 Verdict finish_run(const std::string& dir, const RunConfig& cfg, const std::string& mode,
                    const RunRecord& record, const RunTiming& timing, const RunEnd& end,
-                   bool figures, const std::function<void(const std::string& dir)>& save_weights);
+                   bool figures, const std::function<void(const std::string& dir)>& save_weights,
+                   bool print = true);
 
 // The same for a record streamed to DIR/record.pb (the supervisor's; a recovered run's), which is
 // read back without holding its rows (stream_run_record): `end_of` says how the run ended given

@@ -32,33 +32,26 @@ std::ofstream open_out(const std::string& path, std::ios::openmode mode = std::i
   return out;
 }
 
-// One row of record.csv (without its newline).
-void csv_line(std::string& line, const StepRow& step, const JointRow* rows, int joints) {
+// One row of record.csv (without its newline): record_row_values, each printed %.17g (so the
+// 0/1 of adapt prints as 0 or 1).
+void csv_line(std::string& line, std::vector<double>& values, const StepRow& step,
+              const JointRow* rows, int joints) {
+  record_row_values(step, rows, joints, values.data());
   line.clear();
-  put(line, step.t);
-  for (int i = 0; i < joints; ++i) {
-    const JointRow& r = rows[i];
-    for (double v : {r.q, r.qdot, r.q_d, r.q_hat, r.u, r.k1, r.k2, r.k3}) {
-      line += ',';
-      put(line, v);
-    }
-    line += r.adapt ? ",1" : ",0";
-    for (double v : {r.q_meas, r.qdot_meas, r.e_m, r.e_u, r.sens_model}) {
-      line += ',';
-      put(line, v);
-    }
+  for (std::size_t c = 0; c < values.size(); ++c) {
+    if (c > 0) line += ',';
+    put(line, values[c]);
   }
-  line += ',';
-  put(line, step.payload_kg);
 }
 
 void write_csv(const std::string& path, const RunRecord& rec) {
   auto out = open_out(path);
   out << record_csv_header(rec.joint_count) << '\n';
   std::string line;
+  std::vector<double> values(record_row_width(rec.joint_count));
   const auto n = static_cast<std::size_t>(rec.joint_count);
   for (std::size_t k = 0; k < rec.steps.size(); ++k) {
-    csv_line(line, rec.steps[k], &rec.joints[k * n], rec.joint_count);
+    csv_line(line, values, rec.steps[k], &rec.joints[k * n], rec.joint_count);
     out << line << '\n';
   }
   if (!out) throw InputError(path + ": write failed");
@@ -190,6 +183,22 @@ std::string record_csv_header(int joint_count) {
     for (const ColumnSpec& c : kJointColumns) h += "," + joint_name(c, i);
   }
   return h + "," + kPayloadColumn.name;
+}
+
+std::size_t record_row_width(int joint_count) {
+  return 2 + std::size(kJointColumns) * static_cast<std::size_t>(joint_count);
+}
+
+void record_row_values(const StepRow& step, const JointRow* joints, int joint_count, double* out) {
+  *out++ = step.t;
+  for (int i = 0; i < joint_count; ++i) {
+    const JointRow& r = joints[i];
+    for (double v : {r.q, r.qdot, r.q_d, r.q_hat, r.u, r.k1, r.k2, r.k3, r.adapt ? 1.0 : 0.0,
+                     r.q_meas, r.qdot_meas, r.e_m, r.e_u, r.sens_model}) {
+      *out++ = v;
+    }
+  }
+  *out = step.payload_kg;
 }
 
 std::string sensitivity_csv_header(int joint_count) {
@@ -348,8 +357,9 @@ StreamedRecord stream_run_record(const std::string& dir, const RunConfig& cfg) {
   csv_out << record_csv_header(n) << '\n';
   MetricsAccumulator metrics(cfg, n, rec.events);
   std::string line;
+  std::vector<double> values(record_row_width(n));
   const RecordFile rows = read_record_file(pb, [&](const StepRow& step, const JointRow* joints) {
-    csv_line(line, step, joints, n);
+    csv_line(line, values, step, joints, n);
     csv_out << line << '\n';
     metrics.add(step, joints);
     if (std::binary_search(keep.begin(), keep.end(), step.step)) {

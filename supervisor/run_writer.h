@@ -20,6 +20,10 @@ namespace armloop::supervisor {
 // em, eu, sens_model; payload_kg): what every mode records, so that an in-process and a
 // distributed record.csv of one scenario can be equal byte for byte.
 std::string record_csv_header(int joint_count);
+// The number of record.csv's columns for n joints, and one row's values in the header's order
+// (adapt as 0 or 1): what record.csv prints and the Python API hands out as arrays.
+std::size_t record_row_width(int joint_count);
+void record_row_values(const StepRow& step, const JointRow* joints, int joint_count, double* out);
 // sensitivity.csv's header (t; sens_true per joint): the in-process analysis probe, the plant's
 // ∂q(k+1)/∂u(k), which needs a copy of the plant and so exists in-process only.
 std::string sensitivity_csv_header(int joint_count);

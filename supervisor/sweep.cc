@@ -3,16 +3,13 @@
 #include <google/protobuf/text_format.h>
 
 #include <unistd.h>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "common/errors.h"
 #include "controller_service/controller_setup.h"
@@ -20,6 +17,7 @@
 #include "supervisor/inprocess_runner.h"
 #include "supervisor/run_config.h"
 #include "supervisor/run_report.h"
+#include "supervisor/worker_pool.h"
 
 namespace armloop::supervisor {
 
@@ -82,13 +80,9 @@ std::vector<SweepPoint> load_sweep(const std::string& spec_path, std::string& na
 
 void run_sweep(std::vector<SweepPoint>& points, int workers,
                const std::function<void(std::size_t, std::size_t)>& progress) {
-  if (workers <= 0) workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex error_mutex;
-  std::string error;
-  const auto work = [&] {
-    for (std::size_t i = next++; i < points.size(); i = next++) {
-      try {
+  run_on_workers(
+      points.size(), workers,
+      [&](std::size_t i) {
         const RunConfig cfg = point_config(points[i]);
         ControllerSet controllers = controller::build_controllers(cfg, cfg.controllers);
         RunRecord record;
@@ -96,22 +90,8 @@ void run_sweep(std::vector<SweepPoint>& points, int workers,
         options.true_sensitivity = false;
         run_inprocess(cfg, controllers, record, options);
         points[i].metrics = compute_metrics(cfg, record);
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (error.empty()) error = points[i].scenario_path + ": " + e.what();
-      }
-      ++done;
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int w = 0; w < workers; ++w) threads.emplace_back(work);
-  while (done < points.size()) {
-    if (progress) progress(done, points.size());
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  for (auto& t : threads) t.join();
-  if (progress) progress(points.size(), points.size());
-  if (!error.empty()) throw InputError(error);
+      },
+      progress, [&](std::size_t i) { return points[i].scenario_path; });
 }
 
 void write_sweep_csv(const std::string& path, const std::vector<SweepPoint>& points) {

@@ -1,0 +1,98 @@
+"""Sweeps: a grid of scenario changes run in-process on every core, one table row per point."""
+
+import itertools
+import json
+import sys
+
+from . import _armloop as _core
+from .run import _as_scenario, _progress_bar
+
+__all__ = ["sweep", "SweepTable"]
+
+
+class SweepTable:
+    """One row per grid point: the point's values by field path, then "verdict", then per joint j
+    rms_error_rad_j, max_abs_error_after_transient_rad_j, max_abs_torque_nm_j,
+    torque_total_variation_j (summary.json's joints[]), and "summary" (the whole summary dict)."""
+
+    def __init__(self, rows, fields):
+        self.rows = rows
+        self.fields = fields
+
+    def __len__(self):
+        return len(self.rows)
+
+    def __iter__(self):
+        return iter(self.rows)
+
+    def __getitem__(self, i):
+        return self.rows[i]
+
+    def column(self, name):
+        import numpy as np
+
+        return np.array([r[name] for r in self.rows])
+
+    def columns(self):
+        return [k for k in self.rows[0] if k != "summary"] if self.rows else list(self.fields)
+
+    def to_pandas(self):
+        try:
+            import pandas as pd
+        except ImportError:
+            raise ImportError(
+                "SweepTable.to_pandas needs pandas (Debian: apt-get install python3-pandas)"
+            ) from None
+        return pd.DataFrame([{k: v for k, v in r.items() if k != "summary"} for r in self.rows])
+
+    def __str__(self):
+        cols = self.columns()
+        cells = [[_cell(r[c]) for c in cols] for r in self.rows]
+        widths = [max([len(c)] + [len(row[i]) for row in cells]) for i, c in enumerate(cols)]
+        lines = ["  ".join(c.rjust(w) for c, w in zip(cols, widths))]
+        lines += ["  ".join(v.rjust(w) for v, w in zip(row, widths)) for row in cells]
+        return "\n".join(lines)
+
+
+def _cell(v):
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
+_JOINT_KEYS = ["rms_error_rad", "max_abs_error_after_transient_rad", "max_abs_torque_nm",
+               "torque_total_variation"]
+
+
+def _number(v):
+    return float("nan") if v is None else float(v)
+
+
+def sweep(base, grid, *, workers=0, progress=None):
+    """Runs every point of the grid in-process on `workers` threads (0: every core).
+
+    ``grid`` is {field path: [values]} (the Cartesian product of them all) or a list of
+    {field path: value} dicts (each one point). Every point is validated before any runs (a bad
+    one raises ScenarioError naming its field). Returns a SweepTable, in the grid's order; the
+    same table whatever ``workers`` is."""
+    sc = _as_scenario(base)
+    if isinstance(grid, dict):
+        fields = list(grid)
+        points = [dict(zip(fields, values)) for values in itertools.product(*grid.values())]
+    else:
+        points = [dict(p) for p in grid]
+        fields = list(dict.fromkeys(k for p in points for k in p))
+    scenarios = [sc.copy().update(p) for p in points]
+    if progress is None:
+        progress = sys.stderr.isatty()
+    callback = _progress_bar if progress is True else (progress or None)
+    summaries = _core.run_many([(s.text, s.path) for s in scenarios], workers, callback)
+    rows = []
+    for point, text in zip(points, summaries):
+        s = json.loads(text)
+        row = dict(point)
+        row["verdict"] = s["verdict"]["status"]
+        for j, joint in enumerate(s["joints"], start=1):
+            for key in _JOINT_KEYS:
+                row[f"{key}_{j}"] = _number(joint.get(key))
+        row["summary"] = s
+        rows.append(row)
+    return SweepTable(rows, fields)
