@@ -65,21 +65,25 @@ target_link_libraries(armloop-bench-inprocess PRIVATE supervisor_io supervisor_c
 target_compile_definitions(armloop-bench-inprocess PRIVATE ARMLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 armloop_warnings(armloop-bench-inprocess)
 
-# The Python API (docs/python.md): required where the tests are built (they run it), optional
-# elsewhere (the container image builds the services only). For Debian's python3, which has
-# numpy, whatever python3 comes first on the PATH (a pyenv's may lack it).
-if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python_EXECUTABLE /usr/bin/python3)
-endif()
-if(ARMLOOP_BUILD_TESTS)
-  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 CONFIG REQUIRED)
-else()
-  find_package(Python 3 COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 CONFIG)
-endif()
-if(pybind11_FOUND AND Python_FOUND)
-  add_subdirectory(python)
-else()
-  message(STATUS "armloop: pybind11 or Python's headers not found: the Python module is not built")
+# The Python API (docs/python.md), for Debian's python3 (it has numpy; a python3 first on the
+# PATH, a pyenv's, may not). Required where the tests are built (they run it); optional in a build
+# without them (the container image builds the services only); off in the sanitizer presets (a
+# sanitized module cannot load into an unsanitized interpreter).
+option(ARMLOOP_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(ARMLOOP_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  if(ARMLOOP_BUILD_TESTS)
+    find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 CONFIG REQUIRED)
+  else()
+    find_package(Python 3 COMPONENTS Interpreter Development.Module)
+    find_package(pybind11 CONFIG)
+  endif()
+  if(pybind11_FOUND AND Python_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "armloop: no pybind11 or Python headers: the Python module is not built")
+  endif()
 endif()

@@ -189,6 +189,13 @@ add_test(NAME summary_keys
                  $<TARGET_FILE:summary_key_paths> ${PROJECT_SOURCE_DIR})
 set_tests_properties(summary_keys PROPERTIES LABELS "lint" TIMEOUT 60)
 
+# The Python API (supervisor/python, docs/python.md): pytest on Debian's python3 with the built
+# package; its distributed runs on a domain of their own.
+add_test(NAME python_api
+         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/python)
+set_tests_properties(python_api PROPERTIES LABELS "python" TIMEOUT 600 ENVIRONMENT
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARMLOOP_BIN=$<TARGET_FILE:armloop>;ARMLOOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};ARMLOOP_TEST_DOMAIN=133")
+
 # find_package(armloop) from an installed tree, by a tiny consumer project.
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh

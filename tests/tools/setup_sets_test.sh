@@ -9,11 +9,11 @@ setup="$1/scripts/setup"
 fail() { echo "setup_sets: FAIL: $*" >&2; exit 1; }
 demo=$(bash "$setup" --for demo --list)
 all=$(bash "$setup" --list)
-for p in cmake g++ libfastrtps-dev fastddsgen libprotobuf-dev libgtest-dev cyclonedds-dev \
+for p in cmake g++ libfastrtps-dev fastddsgen libprotobuf-dev libgtest-dev cyclonedds-dev pybind11-dev python3-dev \
     python3-matplotlib; do
   grep -qx -- "$p" <<< "$demo" || fail "the demo's set lacks $p"
 done
-for p in docker.io podman tcpdump stress-ng cyclonedds-tools linux-perf debootstrap; do
+for p in docker.io podman tcpdump stress-ng cyclonedds-tools linux-perf debootstrap python3-pytest python3-pandas; do
   if grep -qx -- "$p" <<< "$demo"; then fail "the demo's set installs $p"; fi
   grep -qx -- "$p" <<< "$all" || fail "the full set lacks $p"
 done

@@ -40,7 +40,8 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
                     seed=None, figures=False, progress=None, log_level="warn", timeout_s=None):
     """Runs a scenario as `armloop run --mode MODE` does and returns its Run (read_run of its
     directory). ``out`` defaults to runs/<name>. ``progress``: True for a bar on stderr, a
-    callable(step, steps), None (the supervisor's own bar when stderr is a terminal).
+    callable(step, steps), False for none, None (a bar when stderr is a terminal). The processes'
+    warnings and errors go to stderr.
 
     Ctrl-C (KeyboardInterrupt) is passed to the launcher, which stops every process of the run by
     PID; it is re-raised once they are gone. A run that ran but went wrong is returned with its
@@ -50,6 +51,8 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
         raise ValueError(f"mode: lockstep or freerun, not {mode!r}")
     sc = _as_scenario(scenario)
     out = os.fspath(out) if out else os.path.join("runs", sc.name)
+    if progress is None:
+        progress = sys.stderr.isatty()
     callback = _progress_bar if progress is True else (progress or None)
     with tempfile.TemporaryDirectory(prefix="armloop-scenario-") as tmp:
         cmd = [launcher_path(), "run", "--mode", mode, _scenario_file(sc, tmp), "--out", out,
@@ -59,24 +62,25 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
             cmd += ["--seed", str(seed)]
         if not figures:
             cmd.append("--no-figures")
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE if callback
-                                else None, text=True)
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         messages = []
 
-        def pump_stderr():
+        def pump_stderr():  # the processes' warnings and errors passed on, progress to callback
             for line in proc.stderr:
                 m = _STEP_LINE.search(line)
-                if m:
+                if m and callback:
                     callback(int(m.group(1)), int(m.group(2)))
-                elif not _INFO_LINE.search(line):
+                elif not (callback and _INFO_LINE.search(line)):
                     messages.append(line)
                     sys.stderr.write(line)
 
-        pump = threading.Thread(target=pump_stderr, daemon=True) if callback else None
-        if pump:
-            pump.start()
+        summary = []
+        pumps = [threading.Thread(target=pump_stderr, daemon=True),
+                 threading.Thread(target=lambda: summary.extend(proc.stdout), daemon=True)]
+        for p in pumps:
+            p.start()
         try:
-            stdout, _ = proc.communicate(timeout=timeout_s)
+            proc.wait(timeout=timeout_s)
         except KeyboardInterrupt:
             _stop(proc)
             raise
@@ -84,11 +88,12 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
             _stop(proc)
             raise TimeoutError(f"the {mode} run of {sc.name} did not end within {timeout_s} s: "
                                "stopped") from None
-        if pump:
-            pump.join(timeout=5)
+        for p in pumps:
+            p.join(timeout=5)
     if proc.returncode == 2 or not os.path.isdir(out):
         raise RunFailed(f"armloop run refused the run (exit {proc.returncode}): "
-                        f"{''.join(messages).strip() or stdout.strip()}", proc.returncode)
+                        f"{''.join(messages).strip() or ''.join(summary).strip()}",
+                        proc.returncode)
     if callback:
         callback(sc.steps, sc.steps)
     return read_run(out)

@@ -42,7 +42,7 @@ class Run:
         return self.verdict.exit_code
 
     def joint_metrics(self, j):
-        """summary.json's joints[j-1]: rms_error_rad, max_abs_error_after_transient_rad, ..."""
+        """summary.json's joints[j-1]: rms_error [rad], max_abs_error_after_transient, ..."""
         if self.summary is None:
             raise RunDirError(f"{self.dir}: no summary.json (an interrupted run): `armloop "
                               "recover` writes it")

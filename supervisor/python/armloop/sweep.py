@@ -12,8 +12,9 @@ __all__ = ["sweep", "SweepTable"]
 
 class SweepTable:
     """One row per grid point: the point's values by field path, then "verdict", then per joint j
-    rms_error_rad_j, max_abs_error_after_transient_rad_j, max_abs_torque_nm_j,
-    torque_total_variation_j (summary.json's joints[]), and "summary" (the whole summary dict)."""
+    rms_error_j [rad], max_abs_error_after_transient_j [rad], max_abs_torque_j [N·m] and
+    torque_total_variation_j [N·m] (summary.json's joints[]), and "summary" (the whole summary
+    dict)."""
 
     def __init__(self, rows, fields):
         self.rows = rows
@@ -58,7 +59,7 @@ def _cell(v):
     return f"{v:.4g}" if isinstance(v, float) else str(v)
 
 
-_JOINT_KEYS = ["rms_error_rad", "max_abs_error_after_transient_rad", "max_abs_torque_nm",
+_JOINT_KEYS = ["rms_error", "max_abs_error_after_transient", "max_abs_torque",
                "torque_total_variation"]
 
 
