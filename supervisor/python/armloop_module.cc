@@ -86,11 +86,14 @@ py::dict scenario_info(const supervisor::RunConfig& cfg) {
 
 // Calls the Python progress callback with the GIL held; a Python exception it raises (or a
 // pending signal: Ctrl-C) propagates as error_already_set through the run, which abandons it.
+// `callback` is held by reference: the function is copied while the GIL is released, and a copy
+// of a py::object would touch its reference count without it.
 std::function<void(std::uint64_t)> progress_of(const py::object& callback, std::uint64_t steps) {
-  return [callback, steps](std::uint64_t k) {
+  const py::object* held = &callback;
+  return [held, steps](std::uint64_t k) {
     py::gil_scoped_acquire gil;
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-    if (!callback.is_none()) callback(k, steps);
+    if (!held->is_none()) (*held)(k, steps);
   };
 }
 
