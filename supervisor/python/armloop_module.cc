@@ -153,6 +153,7 @@ PYBIND11_MODULE(_armloop, m) {
         }
         std::string text;
         google::protobuf::TextFormat::Printer printer;
+        printer.SetUseUtf8StringEscaping(true);  // "ω" stays ω
         printer.PrintToString(s, &text);
         return text;
       },

@@ -4,7 +4,7 @@
     sc = armloop.Scenario.load("supervisor/scenarios/payload.textproto")
     run = armloop.run(sc)                      # in-process, the CLI's loop and metrics
     run.record["q1"], run.record.units["q1"]   # numpy arrays per column, with units
-    run.verdict.status, run.summary["joints"][0]["rms_error_rad"]
+    run.verdict.status, run.summary["joints"][0]["rms_error"]
     armloop.read_run("runs/payload")           # any run directory, record.pb or CSV
     armloop.run(sc, mode="lockstep", domain=7) # distributed, through the launcher
     armloop.sweep(sc, {"events[0].payload.mass_kg": [4, 8, 16]})

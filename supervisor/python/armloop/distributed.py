@@ -94,8 +94,6 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
         raise RunFailed(f"armloop run refused the run (exit {proc.returncode}): "
                         f"{''.join(messages).strip() or ''.join(summary).strip()}",
                         proc.returncode)
-    if callback:
-        callback(sc.steps, sc.steps)
     return read_run(out)
 
 

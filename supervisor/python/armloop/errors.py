@@ -34,6 +34,19 @@ class ScenarioError(ValueError):
                 self.field, self.reason = head, tail
             else:
                 self.reason = rest
+        elif re.match(r"^[^:\n]+: \([^)]*\) \w+: ", message):
+            # protobuf's JSON parser: "(events[0].payload) mass: Cannot find field."
+            m = re.match(r"^(?P<file>[^:\n]+): \((?P<parent>[^)]*)\) (?P<name>\w+): (?P<why>.*)$",
+                         message, re.S)
+            self.file = m.group("file")
+            self.field = f"{m.group('parent')}.{m.group('name')}" if m.group("parent") \
+                else m.group("name")
+            self.reason = m.group("why")
+        elif re.match(r"^[^:\n]+: \([^)]*\): ", message):
+            # protobuf's JSON parser on a value: "(seed): invalid value -3 for type TYPE_UINT64"
+            m = re.match(r"^(?P<file>[^:\n]+): \((?P<field>[^)]*)\): (?P<why>.*)$", message,
+                         re.S)
+            self.file, self.field, self.reason = m.group("file"), m.group("field"), m.group("why")
         else:
             head, sep, tail = message.partition(": ")
             if sep:

@@ -86,7 +86,7 @@ def run(scenario, out=None, *, mode="inprocess", seed=None, figures=False, probe
     record byte for byte the CLI's), without it nothing is. mode "lockstep" or "freerun": a
     distributed run through the launcher (see armloop.run_distributed; ``out`` then defaults to
     runs/<name>). ``seed`` replaces the scenario's (as --seed); ``probe=False`` skips the
-    analysis-only finite difference (as --no-probe); ``progress``: True for a bar on stderr, a
+    analysis-only finite difference (as --no-sensitivity-probe); ``progress``: True for a bar on stderr, a
     callable(step, steps), or None (a bar when stderr is a terminal). Ctrl-C abandons the run
     (KeyboardInterrupt; nothing written)."""
     if mode != "inprocess":
@@ -100,10 +100,16 @@ def run(scenario, out=None, *, mode="inprocess", seed=None, figures=False, probe
     if progress is None:
         progress = sys.stderr.isatty()
     callback = _progress_bar if progress is True else (progress or None)
+    reported = [None]
+
+    def tracked(step, steps):  # every tenth of the steps, from the C++ loop
+        reported[0] = step
+        callback(step, steps)
+
     r = _core.run_inprocess(sc.text, sc.path, seed, os.fspath(out) if out else "", figures,
-                            probe, print_summary, callback)
-    if callback is not None:
-        callback(sc.steps, sc.steps)
+                            probe, print_summary, tracked if callback else None)
+    if callback and reported[0] != len(r["rows"]):  # the last step, once
+        callback(len(r["rows"]), sc.steps)
     summary = json.loads(r["summary_json"])
     n = r["joint_count"]
     sens = None

@@ -79,7 +79,9 @@ class Scenario:
     )
 
     def to_dict(self):
-        """The scenario's fields as given (not the defaults it resolves to), as a new dict."""
+        """The scenario's fields as a new dict, in protobuf's JSON mapping with the .proto's field
+        names: fields at their default (0, "", false) are left out, 64-bit integers (seed) are
+        strings; the defaults it resolves to are not filled in."""
         return json.loads(_core.scenario_to_json(self._text, self._path))
 
     # --- changes -------------------------------------------------------------------------------

@@ -5,6 +5,7 @@ import json
 import sys
 
 from . import _armloop as _core
+from .errors import ScenarioError
 from .run import _as_scenario, _progress_bar
 
 __all__ = ["sweep", "SweepTable"]
@@ -32,10 +33,14 @@ class SweepTable:
     def column(self, name):
         import numpy as np
 
-        return np.array([r[name] for r in self.rows])
+        return np.array([r.get(name) for r in self.rows])
 
     def columns(self):
-        return [k for k in self.rows[0] if k != "summary"] if self.rows else list(self.fields)
+        """Every row's keys but "summary", in first-seen order (list grids may differ by row)."""
+        keys = dict.fromkeys(self.fields)
+        for r in self.rows:
+            keys.update(dict.fromkeys(k for k in r if k != "summary"))
+        return list(keys)
 
     def to_pandas(self):
         try:
@@ -48,7 +53,7 @@ class SweepTable:
 
     def __str__(self):
         cols = self.columns()
-        cells = [[_cell(r[c]) for c in cols] for r in self.rows]
+        cells = [[_cell(r.get(c, "")) for c in cols] for r in self.rows]
         widths = [max([len(c)] + [len(row[i]) for row in cells]) for i, c in enumerate(cols)]
         lines = ["  ".join(c.rjust(w) for c, w in zip(cols, widths))]
         lines += ["  ".join(v.rjust(w) for v, w in zip(row, widths)) for row in cells]
@@ -81,7 +86,12 @@ def sweep(base, grid, *, workers=0, progress=None):
     else:
         points = [dict(p) for p in grid]
         fields = list(dict.fromkeys(k for p in points for k in p))
-    scenarios = [sc.copy().update(p) for p in points]
+    scenarios = []
+    for i, p in enumerate(points):
+        try:
+            scenarios.append(sc.copy().update(p))
+        except ScenarioError as e:
+            raise ScenarioError(f"{e} (grid point {i}: {p})") from None
     if progress is None:
         progress = sys.stderr.isatty()
     callback = _progress_bar if progress is True else (progress or None)
@@ -93,7 +103,7 @@ def sweep(base, grid, *, workers=0, progress=None):
         row["verdict"] = s["verdict"]["status"]
         for j, joint in enumerate(s["joints"], start=1):
             for key in _JOINT_KEYS:
-                row[f"{key}_{j}"] = _number(joint.get(key))
+                row[f"{key}_{j}"] = _number(joint[key])
         row["summary"] = s
         rows.append(row)
     return SweepTable(rows, fields)

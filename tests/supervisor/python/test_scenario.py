@@ -34,6 +34,7 @@ def test_set_changes_a_field_and_revalidates(scenarios):
     assert sc.controllers == ["neuro_pid/normalized"] * 2
     assert sc.path.endswith("payload.textproto (modified)")
     assert "mass_kg: 4" in sc.text
+    assert "ω = 20 rad/s" in sc.text  # the description's text as written, not escaped
 
 
 def test_a_bad_value_in_a_file_names_its_line_and_field(tmp_path):
@@ -75,7 +76,10 @@ def test_a_dict_with_an_unknown_field_or_wrong_type_names_it():
     assert e.value.file == "<dict>" and e.value.field == "durationz"
     with pytest.raises(armloop.ScenarioError) as e:
         armloop.Scenario.from_dict({"name": "x", "duration_s": "long"})
-    assert "duration_s" in str(e.value)
+    assert e.value.field == "duration_s" and "long" in e.value.reason
+    with pytest.raises(armloop.ScenarioError) as e:
+        armloop.Scenario.from_dict({"name": "x", "events": [{"payload": {"mass": 1}}]})
+    assert e.value.field == "events[0].payload.mass"
     with pytest.raises(armloop.ScenarioError):
         armloop.Scenario.from_dict({"name": object()})
 

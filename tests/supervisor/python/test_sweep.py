@@ -52,4 +52,13 @@ def test_a_bad_point_is_refused_before_any_run(scenarios):
                       {"events[0].payload.mass_kg": [4.0, -1.0]},
                       progress=lambda d, n: ran.append(d))
     assert e.value.field is not None and "mass_kg" in e.value.field
+    assert "grid point 1" in str(e.value)
     assert ran == []
+
+
+def test_list_grids_may_change_other_fields_per_point(scenarios):
+    table = armloop.sweep(scenarios / "payload.textproto",
+                          [{"events[0].payload.mass_kg": 4.0}, {"seed": 3}], progress=False)
+    assert table.columns()[:2] == ["events[0].payload.mass_kg", "seed"]
+    assert "seed" in str(table).splitlines()[0]
+    assert list(table.column("seed")) == [None, 3]
