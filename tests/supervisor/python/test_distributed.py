@@ -70,6 +70,19 @@ def test_a_scenario_the_launcher_refuses_raises(tmp_path, domain, scenarios):
     assert e.value.exit_code == 2 and "--out" in str(e.value)
 
 
+def test_a_freerun_run_with_a_transport_profile(tmp_path, domain, scenarios):
+    sc = armloop.Scenario.load(scenarios / "nominal.textproto").set("duration_s", 1.0)
+    run = armloop.run_distributed(sc, tmp_path / "run", mode="freerun", domain=domain,
+                                  profile="udp", progress=False)
+    assert run.mode == "freerun" and len(run.record) == 500
+    assert run.summary["timing"]["processes"]  # the launcher's processes, each accounted
+    assert run.verdict.status in ("ok", "degraded")  # a loaded machine may miss deadlines
+    with pytest.raises(armloop.RunFailed) as e:
+        armloop.run_distributed(sc, tmp_path / "other", mode="freerun", domain=domain,
+                                profile="nope")
+    assert e.value.exit_code == 2 and "--profile nope" in str(e.value)
+
+
 _CHILD = r"""
 import sys, armloop
 sc = armloop.Scenario.load(sys.argv[1]).set("duration_s", 600.0)
