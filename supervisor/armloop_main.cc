@@ -68,27 +68,34 @@ int run_command(const std::string& scenario_path, std::string out_dir, bool figu
     return cli::kExitUsage;
   }
 
+  supervisor::ControllerSet controllers;
+  try {
+    controllers = controller::build_controllers(cfg, cfg.controllers);
+  } catch (const ConfigError& e) {
+    std::cerr << "armloop run: " << e.what() << "\n";  // it names the scenario's line
+    return cli::kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
+    return cli::kExitUsage;
+  }
+
   supervisor::StepProgress progress(
       cfg.steps, supervisor::StepProgress::for_stderr(supervisor::StepProgress::Output::kNone));
   supervisor::InProcessRunOptions options;
+  options.scenario_path = scenario_path;
   options.out_dir = out_dir;
   options.figures = figures;
   options.probe = probe;
   options.print_summary = true;
   options.progress = [&](std::uint64_t k) { progress.reached(k); };
+  options.loop_done = [&](std::uint64_t) { progress.reached(cfg.steps); };
   try {
-    const supervisor::InProcessRun run = supervisor::run_scenario_inprocess(cfg, options);
-    progress.reached(cfg.steps);
+    const supervisor::InProcessRun run =
+        supervisor::run_scenario_inprocess(cfg, controllers, options);
     return supervisor::verdict_exit_code(run.verdict.status);
-  } catch (const ConfigError& e) {
-    std::cerr << "armloop run: " << e.what() << "\n";  // it names the scenario's line
-    return cli::kExitUsage;
   } catch (const InputError& e) {
     std::cerr << "armloop run: " << e.what() << "\n";
     return cli::kExitFailure;
-  } catch (const std::exception& e) {
-    std::cerr << "armloop run: " << scenario_path << ": " << e.what() << "\n";
-    return cli::kExitUsage;
   }
 }
 

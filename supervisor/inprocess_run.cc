@@ -28,13 +28,14 @@ std::string read_text(const std::string& path) {
 
 }  // namespace
 
-InProcessRun run_scenario_inprocess(const RunConfig& cfg, const InProcessRunOptions& options) {
-  ControllerSet controllers = controller::build_controllers(cfg, cfg.controllers);
+InProcessRun run_scenario_inprocess(const RunConfig& cfg, controller::ControllerSet& controllers,
+                                    const InProcessRunOptions& options) {
   if (!cfg.fault_script.empty()) {
     spdlog::warn(
-        "scenario {}: faults.script ({} faults) applies to distributed runs only (there are no "
+        "{}: faults.script ({} faults) applies to distributed runs only (there are no "
         "processes to kill in-process): ignored",
-        cfg.name, cfg.fault_script.size());
+        options.scenario_path.empty() ? "scenario " + cfg.name : options.scenario_path,
+        cfg.fault_script.size());
   }
   InProcessRun run;
   InProcessOptions loop;
@@ -46,6 +47,7 @@ InProcessRun run_scenario_inprocess(const RunConfig& cfg, const InProcessRunOpti
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.timing.wall_time_s = wall;
   run.timing.steps_per_second = static_cast<double>(run.record.steps.size()) / wall;
+  if (options.loop_done) options.loop_done(run.record.steps.size());
 
   if (options.out_dir.empty()) {
     const RunMetrics metrics = compute_metrics(cfg, run.record);

@@ -190,16 +190,27 @@ add_test(NAME summary_keys
 set_tests_properties(summary_keys PROPERTIES LABELS "lint" TIMEOUT 60)
 
 # The Python API (supervisor/python, docs/python.md): pytest on Debian's python3 with the built
-# package; its distributed runs on a domain of their own.
-add_test(NAME python_api
-         COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/python)
-set_tests_properties(python_api PROPERTIES LABELS "python" TIMEOUT 600 ENVIRONMENT
-  "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARMLOOP_BIN=$<TARGET_FILE:armloop>;ARMLOOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};ARMLOOP_TEST_DOMAIN=133")
+# package; its distributed runs on a domain of their own, serial as the other distributed suites.
+# Not where the module is not built (the sanitizer presets, ARMLOOP_BUILD_PYTHON=OFF).
+if(TARGET _armloop)
+  add_test(NAME python_api
+           COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/supervisor/python)
+  set_tests_properties(python_api PROPERTIES LABELS "python;distributed" TIMEOUT 600
+    RUN_SERIAL TRUE ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ARMLOOP_BIN=$<TARGET_FILE:armloop>;ARMLOOP_SOURCE_DIR=${PROJECT_SOURCE_DIR};ARMLOOP_TEST_DOMAIN=133")
+endif()
 
 # find_package(armloop) from an installed tree, by a tiny consumer project.
+if(TARGET _armloop)
+  set(python_installed ON)
+else()
+  set(python_installed OFF)
+endif()
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_consumer_test.sh
-                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer)
+                 ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer
+                 ${python_installed})
 set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 600 RUN_SERIAL TRUE)
 
 # Formatting: every C++ file of the project matches .clang-format.

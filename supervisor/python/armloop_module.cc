@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/errors.h"
+#include "controller_service/controller_setup.h"
 #include "run_contract/scenario_file.h"
 #include "supervisor/inprocess_run.h"
 #include "supervisor/record_stream.h"
@@ -70,6 +71,18 @@ supervisor::RunConfig resolve(const std::string& text, const std::string& path,
   return supervisor::parse_scenario(text, path, seed);
 }
 
+// The scenario's controllers, as `armloop run` builds them before it runs anything: a weights
+// file that cannot be read refuses the scenario (ConfigError, naming the file).
+controller::ControllerSet build(const supervisor::RunConfig& cfg, const std::string& path) {
+  try {
+    return controller::build_controllers(cfg, cfg.controllers);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+}
+
 py::dict scenario_info(const supervisor::RunConfig& cfg) {
   py::dict d;
   d["name"] = cfg.name;
@@ -102,31 +115,38 @@ std::function<void(std::uint64_t)> progress_of(const py::object& callback, std::
 PYBIND11_MODULE(_armloop, m) {
   m.doc() = "The C++ core of armloop's Python API; use the armloop package, not this module.";
 
-  // C++ errors as the package's exception classes (armloop/errors.py).
+  // C++ errors as the package's exception classes (armloop/errors.py). The classes are held for
+  // the interpreter's life (leaked: never released after it has finalized).
   py::module_ errors = py::module_::import("armloop.errors");
-  static py::object scenario_error = errors.attr("ScenarioError");
-  static py::object record_error = errors.attr("RunDirError");
-  py::register_exception_translator([](std::exception_ptr p) {
+  static const auto* scenario_error = new py::object(errors.attr("ScenarioError"));
+  static const auto* record_error = new py::object(errors.attr("RunDirError"));
+  py::register_local_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ConfigError& e) {
-      PyErr_SetString(scenario_error.ptr(), e.what());
+      PyErr_SetString(scenario_error->ptr(), e.what());
     } catch (const InputError& e) {
-      PyErr_SetString(record_error.ptr(), e.what());
+      PyErr_SetString(record_error->ptr(), e.what());
     }
   });
 
   m.def(
       "check_scenario",
       [](const std::string& text, const std::string& path, std::optional<std::uint64_t> seed) {
-        return scenario_info(resolve(text, path, seed));
+        const supervisor::RunConfig cfg = resolve(text, path, seed);
+        build(cfg, path);
+        return scenario_info(cfg);
       },
       py::arg("text"), py::arg("path"), py::arg("seed") = py::none(),
-      "Resolves and validates a scenario's text (as `armloop run` does, the gain check "
-      "included); returns its name, joint count, dt, steps, seed and controller labels.");
+      "Resolves and validates a scenario's text as `armloop run` does (the gain check included, "
+      "the controllers built: their weights files read); returns its name, joint count, dt, "
+      "steps, seed and controller labels.");
 
-  m.def("read_scenario_text", &contract::read_scenario_text, py::arg("path"),
-        "A scenario file's text (regular files up to 1 MiB; anything else raises naming it).");
+  m.def(
+      "read_scenario_text",
+      [](const std::string& path) { return py::bytes(contract::read_scenario_text(path)); },
+      py::arg("path"),
+      "A scenario file's bytes (regular files up to 1 MiB; anything else raises naming it).");
 
   m.def(
       "scenario_to_json",
@@ -167,8 +187,10 @@ PYBIND11_MODULE(_armloop, m) {
          const std::string& out_dir, bool figures, bool probe, bool print_summary,
          const py::object& progress) {
         const supervisor::RunConfig cfg = resolve(text, path, seed);
+        controller::ControllerSet controllers = build(cfg, path);
         if (!out_dir.empty()) supervisor::check_run_dir(out_dir);
         supervisor::InProcessRunOptions o;
+        o.scenario_path = path;
         o.out_dir = out_dir;
         o.figures = figures;
         o.probe = probe;
@@ -177,7 +199,7 @@ PYBIND11_MODULE(_armloop, m) {
         supervisor::InProcessRun run;
         {
           py::gil_scoped_release nogil;
-          run = supervisor::run_scenario_inprocess(cfg, o);
+          run = supervisor::run_scenario_inprocess(cfg, controllers, o);
         }
         py::dict d;
         d["rows"] = rows_array(run.record.steps, run.record.joints, run.record.joint_count);
@@ -245,16 +267,18 @@ PYBIND11_MODULE(_armloop, m) {
           supervisor::run_on_workers(
               configs.size(), workers,
               [&](std::size_t i) {
+                controller::ControllerSet controllers = build(configs[i], scenarios[i].second);
                 supervisor::InProcessRunOptions o;
                 o.probe = false;
-                summaries[i] = supervisor::run_scenario_inprocess(configs[i], o).summary_json;
+                summaries[i] =
+                    supervisor::run_scenario_inprocess(configs[i], controllers, o).summary_json;
               },
               [&](std::size_t done, std::size_t total) {
                 py::gil_scoped_acquire gil;
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
                 if (!progress.is_none()) progress(done, total);
               },
-              [&](std::size_t i) { return scenarios[i].second; });
+              [&](std::size_t i) { return "scenario " + std::to_string(i); });
         }
         return summaries;
       },

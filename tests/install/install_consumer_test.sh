@@ -5,6 +5,7 @@
 set -euo pipefail
 build=$1
 consumer=$2
+python=${3:-ON}  # OFF: the build has no Python module (ARMLOOP_BUILD_PYTHON=OFF, sanitizers)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log"
@@ -13,6 +14,10 @@ cmake -S "$consumer" -B "$tmp/build" -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_B
 cmake --build "$tmp/build" -j2 > "$tmp/build.log" || { cat "$tmp/build.log"; exit 1; }
 "$tmp/build/armloop_consumer"
 
+if [[ $python == OFF ]]; then
+  echo "install_consumer: this build has no Python module (ARMLOOP_BUILD_PYTHON=OFF)"
+  exit 0
+fi
 site="$tmp/prefix/lib/python3.$(/usr/bin/python3 -c 'import sys; print(sys.version_info[1])')/dist-packages"
 scenario="$(cd "$consumer/../../.." && pwd)/supervisor/scenarios/payload.textproto"
 PYTHONPATH="$site" /usr/bin/python3 - "$tmp/prefix" "$scenario" << 'PY'

@@ -24,29 +24,52 @@ def launcher_path():
     return os.environ.get("ARMLOOP_BIN") or _locations.ARMLOOP
 
 
-def _scenario_file(sc, tmp):
-    """The scenario's own file when its text is that file's, else its text written to tmp."""
+def _scenario_file(sc):
+    """(path, temporary): the scenario's own file when its bytes are the text, else the text in a
+    new file of the folder its relative paths are taken from (the original file's; the working
+    directory for "<text>" and "<dict>"), or of the temporary folder when that one is not
+    writable."""
     if os.path.isfile(sc.path):
-        with open(sc.path) as f:
-            if f.read() == sc.text:
-                return sc.path
-    path = os.path.join(tmp, re.sub(r"[^\w.-]", "_", sc.name) + ".textproto")
-    with open(path, "w") as f:
-        f.write(sc.text)
-    return path
+        with open(sc.path, "rb") as f:
+            if f.read() == sc.text.encode("utf-8"):
+                return sc.path, False
+    original = sc.path[: -len(" (modified)")] if sc.path.endswith(" (modified)") else sc.path
+    folder = os.path.dirname(original) if not original.startswith("<") else "."
+    prefix = ".armloop-" + re.sub(r"[^\w.-]", "_", sc.name) + "-"
+    for where in (folder or ".", tempfile.gettempdir()):
+        try:
+            fd, path = tempfile.mkstemp(prefix=prefix, suffix=".textproto", dir=where)
+        except OSError:
+            continue
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(sc.text)
+        return path, True
+    raise OSError(f"no folder to write the scenario {sc.name!r} for the launcher")
+
+
+def _stamp(path):
+    try:
+        st = os.stat(path)
+        return (st.st_ino, st.st_mtime_ns, st.st_size)
+    except OSError:
+        return None
 
 
 def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="default",
-                    seed=None, figures=False, progress=None, log_level="warn", timeout_s=None):
+                    seed=None, figures=False, progress=None, log_level="warn", timeout_s=None,
+                    print_summary=False):
     """Runs a scenario as `armloop run --mode MODE` does and returns its Run (read_run of its
     directory). ``out`` defaults to runs/<name>. ``progress``: True for a bar on stderr, a
-    callable(step, steps), False for none, None (a bar when stderr is a terminal). The processes'
-    warnings and errors go to stderr.
+    callable(step, steps), False for none, None (a bar when stderr is a terminal); it is called
+    from a thread that reads the processes' output, and an exception it raises stops the run (and
+    is raised here). The processes' warnings and errors go to stderr; ``print_summary`` passes
+    the launcher's summary to stdout.
 
     Ctrl-C (KeyboardInterrupt) is passed to the launcher, which stops every process of the run by
-    PID; it is re-raised once they are gone. A run that ran but went wrong is returned with its
-    verdict; a scenario or flag the launcher refuses (exit 2, nothing started) raises RunFailed
-    with its message."""
+    PID; it is re-raised once they are gone (after 30 s, the launcher's process group is killed).
+    ``timeout_s`` does the same to a run that takes longer, raising TimeoutError. A run that ran
+    but went wrong is returned with its verdict; a run the launcher refused or could not make
+    (exit 2: a bad flag or scenario; or no record written) raises RunFailed with its message."""
     if mode not in ("lockstep", "freerun"):
         raise ValueError(f"mode: lockstep or freerun, not {mode!r}")
     sc = _as_scenario(scenario)
@@ -54,56 +77,81 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
     if progress is None:
         progress = sys.stderr.isatty()
     callback = _progress_bar if progress is True else (progress or None)
-    with tempfile.TemporaryDirectory(prefix="armloop-scenario-") as tmp:
-        cmd = [launcher_path(), "run", "--mode", mode, _scenario_file(sc, tmp), "--out", out,
+    before = {f: _stamp(os.path.join(out, f)) for f in ("summary.json", "record.pb")}
+    path, temporary = _scenario_file(sc)
+    try:
+        cmd = [launcher_path(), "run", "--mode", mode, path, "--out", out,
                "--domain", str(domain), "--profile", profile,
                "--log-level", "info" if callback else log_level]
         if seed is not None:
             cmd += ["--seed", str(seed)]
         if not figures:
             cmd.append("--no-figures")
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        messages = []
+        code, messages, summary = _launch(cmd, callback, timeout_s, f"the {mode} run of {sc.name}")
+    finally:
+        if temporary:
+            os.unlink(path)
+    if print_summary:
+        sys.stdout.write(summary)
+    written = any(_stamp(os.path.join(out, f)) not in (None, before[f]) for f in before)
+    if code == 2 or not written:
+        raise RunFailed(f"armloop run made no run (exit {code}): "
+                        f"{messages.strip() or summary.strip()}", code)
+    return read_run(out)
 
-        def pump_stderr():  # the processes' warnings and errors passed on, progress to callback
+
+def _launch(cmd, callback, timeout_s, what):
+    """Runs the launcher in a process group of its own (Ctrl-C reaches it from here only, once);
+    returns (exit code, its stderr's warnings and errors, its stdout)."""
+    messages, summary, failure = [], [], []
+    proc = None
+    try:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                start_new_session=True)
+
+        def pump_stderr():  # always drained, so that no process blocks on a full pipe
             for line in proc.stderr:
                 m = _STEP_LINE.search(line)
-                if m and callback:
-                    callback(int(m.group(1)), int(m.group(2)))
+                if m and callback and not failure:
+                    try:
+                        callback(int(m.group(1)), int(m.group(2)))
+                    except BaseException as e:  # noqa: B902 - raised again in the caller
+                        failure.append(e)
+                        proc.send_signal(signal.SIGINT)
                 elif not (callback and _INFO_LINE.search(line)):
                     messages.append(line)
                     sys.stderr.write(line)
 
-        summary = []
         pumps = [threading.Thread(target=pump_stderr, daemon=True),
                  threading.Thread(target=lambda: summary.extend(proc.stdout), daemon=True)]
         for p in pumps:
             p.start()
         try:
             proc.wait(timeout=timeout_s)
-        except KeyboardInterrupt:
-            _stop(proc)
-            raise
         except subprocess.TimeoutExpired:
             _stop(proc)
-            raise TimeoutError(f"the {mode} run of {sc.name} did not end within {timeout_s} s: "
-                               "stopped") from None
+            raise TimeoutError(f"{what} did not end within {timeout_s} s: stopped") from None
         for p in pumps:
             p.join(timeout=5)
-    if proc.returncode == 2 or not os.path.isdir(out):
-        raise RunFailed(f"armloop run refused the run (exit {proc.returncode}): "
-                        f"{''.join(messages).strip() or ''.join(summary).strip()}",
-                        proc.returncode)
-    return read_run(out)
+    except BaseException:  # Ctrl-C anywhere in here: stop the run first
+        if proc is not None:
+            _stop(proc)
+        raise
+    if failure:
+        raise failure[0]
+    return proc.returncode, "".join(messages), "".join(summary)
 
 
 def _stop(proc, grace_s=30):
-    """SIGINT to the launcher (it stops its processes by PID and waits for them), SIGKILL after
-    grace_s."""
+    """SIGINT to the launcher (it stops its processes by PID and waits for them); after grace_s,
+    SIGKILL to its process group (the launcher and whatever it started that is still there)."""
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
     try:
         proc.wait(timeout=grace_s)
     except subprocess.TimeoutExpired:
-        proc.kill()
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
         proc.wait()

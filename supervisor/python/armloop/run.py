@@ -4,6 +4,7 @@ back from any run directory."""
 import csv
 import json
 import os
+import stat
 import sys
 
 import numpy as np
@@ -92,10 +93,15 @@ def run(scenario, out=None, *, mode="inprocess", seed=None, figures=False, probe
     if mode != "inprocess":
         from .distributed import run_distributed
 
+        if not probe:
+            raise TypeError("run(): probe=False: for in-process runs only (distributed runs have "
+                            "no probe)")
         return run_distributed(scenario, out, mode=mode, seed=seed, figures=figures,
-                               progress=progress, **distributed)
+                               progress=progress, print_summary=print_summary, **distributed)
     if distributed:
         raise TypeError(f"run(): {', '.join(distributed)}: for distributed modes only")
+    if figures and not out:
+        raise ValueError("run(): figures=True needs out (the figures go into the run directory)")
     sc = _as_scenario(scenario)
     if progress is None:
         progress = sys.stderr.isatty()
@@ -120,7 +126,25 @@ def run(scenario, out=None, *, mode="inprocess", seed=None, figures=False, probe
                mode="inprocess", scenario=sc.name, sensitivity=sens)
 
 
+def _regular(path):
+    """Refuses what is not a regular file (a FIFO would block the reader) before it is opened."""
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise RunDirError(f"{path}: cannot read ({e.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise RunDirError(f"{path}: not a regular file")
+
+
+def _record(data, columns, path):
+    try:
+        return Record(data, columns)
+    except ValueError as e:
+        raise RunDirError(f"{path}: {e}") from None
+
+
 def _read_csv_rows(path):
+    _regular(path)
     try:
         with open(path, newline="") as f:
             header = f.readline().strip().split(",")
@@ -137,6 +161,7 @@ def _read_csv_rows(path):
 def _read_events_csv(path):
     if not os.path.exists(path):
         return []
+    _regular(path)
     try:
         with open(path, newline="") as f:
             return [Event(int(r["step"]), float(r["t"]), r["kind"], float(r["value"]),
@@ -161,6 +186,7 @@ def read_run(dir, source="auto"):
     summary = None
     spath = os.path.join(dir, "summary.json")
     if os.path.exists(spath):
+        _regular(spath)
         try:
             with open(spath) as f:
                 summary = json.load(f)
@@ -169,6 +195,7 @@ def read_run(dir, source="auto"):
     use_pb = source == "pb" or (source == "auto" and os.path.exists(pb))
     info = {}
     if use_pb:
+        _regular(pb)
         r = _core.read_record(pb)
         n = r["joint_count"]
         record = Record.of_rows(r["rows"], n)
@@ -181,15 +208,18 @@ def read_run(dir, source="auto"):
         cols = _columns(n)[0]
         if header != [c["name"] for c in cols]:
             raise RunDirError(f"{csv_path}: its header is not armloop's record.csv header")
-        record = Record(data, cols)
+        record = _record(data, cols, csv_path)
         events = _read_events_csv(os.path.join(dir, "events.csv"))
     sens = None
     sens_path = os.path.join(dir, "sensitivity.csv")
     if os.path.exists(sens_path):
         _, sdata = _read_csv_rows(sens_path)
-        sens = Record(sdata, _columns(n, True)[1])
+        sens = _record(sdata, _columns(n, True)[1], sens_path)
     if summary is not None:
-        verdict = Verdict.of_summary(summary)
+        try:
+            verdict = Verdict.of_summary(summary)
+        except (KeyError, TypeError, ValueError) as e:
+            raise RunDirError(f"{spath}: not armloop's summary (verdict: {e!r})") from None
         complete = None
     else:
         verdict = Verdict("interrupted", _core.verdict_exit_code("interrupted"),

@@ -3,6 +3,7 @@ field by field before a run."""
 
 import copy
 import json
+import os
 import re
 
 from . import _armloop as _core
@@ -25,12 +26,21 @@ def _split(path):
     return parts
 
 
+def _plain(value):
+    """numpy's scalars and arrays as Python numbers and lists (json.dumps' default)."""
+    if hasattr(value, "tolist"):  # numpy.int64, numpy.float32, numpy.ndarray, ...
+        return value.tolist()
+    raise TypeError(f"{type(value).__name__} {value!r} is not a scenario value")
+
+
 class Scenario:
     """One scenario (idl/scenario.proto), valid: every constructor resolves it as `armloop run`
     does (the gain check included) and raises ScenarioError "file:line: field: reason".
 
     ``text`` is its protobuf text format, ``path`` where it came from (it names the file in
-    messages and anchors relative weight paths). Changed fields (``set``) make a new text: the
+    messages and anchors relative weight paths; "<text>" and "<dict>" take them from the working
+    directory). Validation includes building its controllers, so that a weights file that cannot
+    be read is refused here. Changed fields (``set``) make a new text: the
     path then reads "PATH (modified)", its lines those of ``text``.
     """
 
@@ -43,8 +53,14 @@ class Scenario:
     @classmethod
     def load(cls, path):
         """Reads and validates a scenario file (as `armloop run FILE`)."""
-        path = str(path)
-        return cls(_core.read_scenario_text(path), path)
+        path = os.fspath(path)
+        data = _core.read_scenario_text(path)
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as e:
+            raise ScenarioError(f"{path}: not UTF-8 text (byte {e.start}: "
+                                f"{data[e.start:e.start + 1]!r})") from None
+        return cls(text, path)
 
     @classmethod
     def from_text(cls, text, path="<text>"):
@@ -54,7 +70,7 @@ class Scenario:
     def from_dict(cls, fields, path="<dict>"):
         """From the scenario's fields as a dict (to_dict()'s form: idl/scenario.proto's names)."""
         try:
-            js = json.dumps(fields)
+            js = json.dumps(fields, default=_plain)
         except (TypeError, ValueError) as e:
             raise ScenarioError(f"{path}: not JSON-like: {e}") from None
         return cls(_core.scenario_from_json(js, path), path)

@@ -76,12 +76,17 @@ def sweep(base, grid, *, workers=0, progress=None):
     """Runs every point of the grid in-process on `workers` threads (0: every core).
 
     ``grid`` is {field path: [values]} (the Cartesian product of them all) or a list of
-    {field path: value} dicts (each one point). Every point is validated before any runs (a bad
-    one raises ScenarioError naming its field). Returns a SweepTable, in the grid's order; the
-    same table whatever ``workers`` is."""
+    {field path: value} dicts (each one point). Every point is validated (its controllers built)
+    before any runs: a bad one raises ScenarioError naming its field and the point. ``progress``:
+    True, a callable(done, total) called as the count of finished points grows, False or None.
+    Ctrl-C (KeyboardInterrupt) starts no more points and is raised once the running ones end.
+    Returns a SweepTable, in the grid's order; the same table whatever ``workers`` is."""
     sc = _as_scenario(base)
     if isinstance(grid, dict):
         fields = list(grid)
+        for field, values in grid.items():
+            if isinstance(values, (str, bytes, dict)) or not hasattr(values, "__iter__"):
+                raise TypeError(f"sweep(): grid[{field!r}]: a list of values, not {values!r}")
         points = [dict(zip(fields, values)) for values in itertools.product(*grid.values())]
     else:
         points = [dict(p) for p in grid]
@@ -95,7 +100,15 @@ def sweep(base, grid, *, workers=0, progress=None):
     if progress is None:
         progress = sys.stderr.isatty()
     callback = _progress_bar if progress is True else (progress or None)
-    summaries = _core.run_many([(s.text, s.path) for s in scenarios], workers, callback)
+    shown = [None]
+
+    def changed(done, total):  # the pool reports every 100 ms; the callback sees each count once
+        if done != shown[0]:
+            shown[0] = done
+            callback(done, total)
+
+    summaries = _core.run_many([(s.text, s.path) for s in scenarios], workers,
+                               changed if callback else None)
     rows = []
     for point, text in zip(points, summaries):
         s = json.loads(text)

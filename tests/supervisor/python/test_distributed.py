@@ -3,6 +3,7 @@ interrupted, and Ctrl-C stopping every process of the run."""
 
 import filecmp
 import os
+import selectors
 import signal
 import subprocess
 import sys
@@ -119,10 +120,15 @@ def test_ctrl_c_stops_every_process_of_the_run(tmp_path, domain, scenarios):
         [sys.executable, "-c", _CHILD, str(scenarios / "nominal.textproto"), str(tmp_path / "run"),
          str(domain)], stdout=subprocess.PIPE, text=True, env=env, start_new_session=True)
     try:
-        deadline = time.monotonic() + 60
-        for line in child.stdout:  # the run is going: the supervisor reported a tenth
-            if line.startswith("step") or time.monotonic() > deadline:
-                break
+        line = ""
+        with selectors.DefaultSelector() as sel:  # the run is going: the supervisor reported
+            sel.register(child.stdout, selectors.EVENT_READ)
+            deadline = time.monotonic() + 60
+            while not line.startswith("step") and time.monotonic() < deadline:
+                if sel.select(timeout=max(0.0, deadline - time.monotonic())):
+                    line = child.stdout.readline()
+                    if not line:
+                        break  # the child ended
         assert line.startswith("step"), "no progress within 60 s"
         running = [p for p in _processes_with(marker) if p != child.pid]
         assert len(running) >= 4  # launcher, supervisor, plant, two controllers
@@ -137,3 +143,54 @@ def test_ctrl_c_stops_every_process_of_the_run(tmp_path, domain, scenarios):
     run = armloop.read_run(tmp_path / "run")  # what was recorded survives
     assert run.verdict.status == "interrupted"
     assert 0 < len(run.record) < 300000
+
+
+def test_a_changed_scenario_keeps_its_relative_paths(tmp_path, domain, scenarios):
+    # generalization loads weights by a path relative to its file: the launcher gets the changed
+    # text in a file of that folder (removed afterwards), so they resolve as in-process.
+    sc = armloop.Scenario.load(scenarios / "generalization.textproto").set("duration_s", 1.0)
+    before = set(os.listdir(scenarios))
+    run = armloop.run(sc, tmp_path / "run", mode="lockstep", domain=domain, progress=False)
+    ref = armloop.run(sc, probe=False)
+    assert run.verdict.status == "ok"
+    np.testing.assert_array_equal(run.record.data, ref.record.data)
+    assert set(os.listdir(scenarios)) == before
+
+
+def test_a_run_that_makes_no_record_is_not_the_previous_one(tmp_path, domain, scenarios,
+                                                            monkeypatch):
+    sc = armloop.Scenario.load(scenarios / "nominal.textproto").set("duration_s", 1.0)
+    out = tmp_path / "run"
+    armloop.run(sc, out, mode="lockstep", domain=domain, progress=False)
+    monkeypatch.setenv("ARMLOOP_BIN", "/bin/false")  # a launcher that writes nothing, exit 1
+    with pytest.raises(armloop.RunFailed) as e:
+        armloop.run(sc, out, mode="lockstep", domain=domain, progress=False)
+    assert e.value.exit_code == 1
+
+
+def test_a_raising_progress_callback_stops_the_run(tmp_path, domain, scenarios, monkeypatch):
+    marker = f"ARMLOOP_PY_CALLBACK_TEST={os.getpid()}"
+    monkeypatch.setenv("ARMLOOP_PY_CALLBACK_TEST", str(os.getpid()))
+    sc = armloop.Scenario.load(scenarios / "nominal.textproto").set("duration_s", 600.0)
+
+    class Enough(Exception):
+        pass
+
+    def progress(step, steps):
+        raise Enough(step)
+
+    with pytest.raises(Enough):
+        armloop.run(sc, tmp_path / "run", mode="lockstep", domain=domain, progress=progress)
+    assert _processes_with(marker) == []
+    assert armloop.read_run(tmp_path / "run").verdict.status == "interrupted"
+
+
+def test_timeout_stops_the_run(tmp_path, domain, scenarios, monkeypatch):
+    marker = f"ARMLOOP_PY_TIMEOUT_TEST={os.getpid()}"
+    monkeypatch.setenv("ARMLOOP_PY_TIMEOUT_TEST", str(os.getpid()))
+    sc = armloop.Scenario.load(scenarios / "nominal.textproto").set("duration_s", 600.0)
+    with pytest.raises(TimeoutError):
+        armloop.run(sc, tmp_path / "run", mode="lockstep", domain=domain, progress=False,
+                    timeout_s=4)
+    assert _processes_with(marker) == []
+    assert armloop.read_run(tmp_path / "run").verdict.status == "interrupted"

@@ -5,6 +5,9 @@ import csv
 import filecmp
 import json
 import math
+import os
+import signal
+import threading
 
 import numpy as np
 import pytest
@@ -105,7 +108,31 @@ def test_an_exception_from_progress_abandons_the_run_and_writes_nothing(scenario
     with pytest.raises(KeyboardInterrupt):
         armloop.run(scenarios / "payload.textproto", tmp_path / "py", progress=progress)
     assert 0 < max(seen) < 2400
-    assert not (tmp_path / "py" / "summary.json").exists()
+    assert not (tmp_path / "py").exists()  # the run directory's check leaves nothing behind
+
+
+def test_ctrl_c_abandons_an_in_process_run_and_writes_nothing(tmp_path):
+    # A real SIGINT while the loop runs in C++ without the GIL, sent by another thread: Python
+    # sees it at the next tenth of the steps, and the run is abandoned there.
+    from conftest import SOURCE
+
+    long = SOURCE / "tests" / "supervisor" / "data" / "long-40s.textproto"
+    sc = armloop.Scenario.load(long).set("duration_s", 600.0)  # 300 000 steps
+    seen = []
+    timer = threading.Timer(0.05, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            armloop.run(sc, tmp_path / "py", probe=False, progress=lambda k, n: seen.append(k))
+    finally:
+        timer.cancel()
+    assert max(seen, default=0) < 300000
+    assert not (tmp_path / "py").exists()
+
+
+def test_figures_need_a_run_directory(scenarios):
+    with pytest.raises(ValueError, match="figures"):
+        armloop.run(scenarios / "payload.textproto", figures=True)
 
 
 def test_an_unwritable_run_directory_is_refused_before_the_run(scenarios, tmp_path):

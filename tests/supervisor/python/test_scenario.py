@@ -115,3 +115,41 @@ def test_unstable_gains_are_refused_at_load_as_the_cli_refuses_them(scenarios, c
     assert str(e.value) in p.stderr
     assert e.value.file == str(f) and e.value.line is not None
     assert not (tmp_path / "run").exists()
+
+
+def test_numpy_values_are_scenario_values(scenarios):
+    import numpy as np
+
+    sc = armloop.Scenario.load(scenarios / "payload.textproto")
+    sc.update({"seed": np.int64(3), "events[0].payload.mass_kg": np.float32(4.5)})
+    assert sc.seed == 3 and sc.get("events[0].payload.mass_kg") == 4.5
+
+
+def test_a_file_that_is_not_utf8_is_refused_naming_the_byte(tmp_path, scenarios):
+    f = tmp_path / "latin1.textproto"
+    f.write_bytes(b"# caf\xe9\n" + (scenarios / "nominal.textproto").read_bytes())
+    with pytest.raises(armloop.ScenarioError) as e:
+        armloop.Scenario.load(f)
+    assert e.value.file == str(f) and "not UTF-8" in e.value.reason and "byte 5" in e.value.reason
+
+
+def test_weights_that_cannot_be_read_refuse_the_scenario_as_the_cli_does(tmp_path, scenarios,
+                                                                         cli):
+    # generalization.textproto loads the weights nominal learned, by a path relative to the file
+    text = (scenarios / "generalization.textproto").read_text()
+    (tmp_path / "weights").mkdir()
+    for j in (1, 2):
+        (tmp_path / "weights" / f"nominal-paper-joint{j}.textproto").write_text("garbage {\n")
+    f = tmp_path / "generalization.textproto"
+    f.write_text(text)
+    p = cli("run", "--mode", "inprocess", f, "--out", tmp_path / "run", "--no-figures",
+            check=False)
+    assert p.returncode == 2
+    with pytest.raises(armloop.ScenarioError) as e:
+        armloop.Scenario.load(f)
+    assert "nominal-paper-joint1.textproto" in str(e.value)
+    assert "nominal-paper-joint1.textproto" in p.stderr
+    # the shipped file, its weights beside it, loads; changed, its paths still resolve there
+    sc = armloop.Scenario.load(scenarios / "generalization.textproto").set("duration_s", 1.0)
+    assert sc.path.endswith("generalization.textproto (modified)")
+    assert len(armloop.run(sc, probe=False).record) == 500

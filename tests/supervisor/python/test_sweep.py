@@ -62,3 +62,33 @@ def test_list_grids_may_change_other_fields_per_point(scenarios):
     assert table.columns()[:2] == ["events[0].payload.mass_kg", "seed"]
     assert "seed" in str(table).splitlines()[0]
     assert list(table.column("seed")) == [None, 3]
+
+
+def test_ctrl_c_starts_no_more_points(scenarios):
+    import os
+    import signal
+
+    seen, sent = [], []
+
+    def progress(done, total):
+        seen.append(done)
+        if done >= 1 and not sent:  # as Ctrl-C, once, when the first point is done
+            sent.append(done)
+            os.kill(os.getpid(), signal.SIGINT)
+
+    grid = {"events[0].payload.mass_kg": [float(m) for m in range(20)],
+            "controller[0].neuro_pid.variant": ["paper", "normalized"]}  # 40 points
+    base = armloop.Scenario.load(scenarios / "payload.textproto").set("duration_s", 60.0)
+    with pytest.raises(KeyboardInterrupt):  # 40 runs of 30 000 steps: seconds on two cores
+        armloop.sweep(base, grid, workers=2, progress=progress)
+    assert seen and max(seen) < 40
+
+
+def test_a_grid_value_must_be_a_list(scenarios):
+    with pytest.raises(TypeError, match="list of values"):
+        armloop.sweep(scenarios / "payload.textproto", {"seed": 3})
+    import numpy as np
+
+    table = armloop.sweep(scenarios / "payload.textproto",
+                          {"events[0].payload.mass_kg": np.arange(0, 8, 4)}, progress=False)
+    assert list(table.column("events[0].payload.mass_kg")) == [0, 4]
