@@ -99,6 +99,16 @@ def test_a_refused_change_leaves_the_scenario_as_it_was(scenarios):
     assert sc.text == before
 
 
+def _refused_by_both(cli, f, out):
+    """The CLI refuses the file (exit 2, nothing run) and so does Scenario.load: (CLI's stderr,
+    pytest's ExceptionInfo of the ScenarioError)."""
+    p = cli("run", "--mode", "inprocess", f, "--out", out, "--no-figures", check=False)
+    assert p.returncode == 2, p.stderr
+    with pytest.raises(armloop.ScenarioError) as e:
+        armloop.Scenario.load(f)
+    return p.stderr, e
+
+
 def test_unstable_gains_are_refused_at_load_as_the_cli_refuses_them(scenarios, cli, tmp_path):
     # issue 19's load-time gain check: the 6-link direct-drive arm at ω = 10 is refused, by the
     # CLI (exit 2, nothing run) and by Python with the same message.
@@ -107,12 +117,8 @@ def test_unstable_gains_are_refused_at_load_as_the_cli_refuses_them(scenarios, c
     text = text.replace("omega_rad_s: 5", "omega_rad_s: 10")
     f = tmp_path / "arm6-w10.textproto"
     f.write_text(text)
-    p = cli("run", "--mode", "inprocess", f, "--out", tmp_path / "run", "--no-figures",
-            check=False)
-    assert p.returncode == 2
-    with pytest.raises(armloop.ScenarioError) as e:
-        armloop.Scenario.load(f)
-    assert str(e.value) in p.stderr
+    stderr, e = _refused_by_both(cli, f, tmp_path / "run")
+    assert str(e.value) in stderr
     assert e.value.file == str(f) and e.value.line is not None
     assert not (tmp_path / "run").exists()
 
@@ -142,13 +148,9 @@ def test_weights_that_cannot_be_read_refuse_the_scenario_as_the_cli_does(tmp_pat
         (tmp_path / "weights" / f"nominal-paper-joint{j}.textproto").write_text("garbage {\n")
     f = tmp_path / "generalization.textproto"
     f.write_text(text)
-    p = cli("run", "--mode", "inprocess", f, "--out", tmp_path / "run", "--no-figures",
-            check=False)
-    assert p.returncode == 2
-    with pytest.raises(armloop.ScenarioError) as e:
-        armloop.Scenario.load(f)
+    stderr, e = _refused_by_both(cli, f, tmp_path / "run")
     assert "nominal-paper-joint1.textproto" in str(e.value)
-    assert "nominal-paper-joint1.textproto" in p.stderr
+    assert "nominal-paper-joint1.textproto" in stderr
     # the shipped file, its weights beside it, loads; changed, its paths still resolve there
     sc = armloop.Scenario.load(scenarios / "generalization.textproto").set("duration_s", 1.0)
     assert sc.path.endswith("generalization.textproto (modified)")
