@@ -176,11 +176,13 @@ int recover_command(const std::string& dir) {
 }
 
 // armloop gains SCENARIO: what the load-time gain check sees, and scans of ω over designs.
-int gains_command(const std::string& path, double period, bool scan) {
+// --sample-period-s, when given, replaces the scenario's gain_check.sample_period_s.
+int gains_command(const std::string& path, std::optional<double> period_flag, bool scan) {
   try {
     const supervisor::RunConfig cfg = supervisor::parse_scenario(
         contract::read_scenario_text(path), path, std::nullopt,
         [](scenario::Scenario& s) { s.mutable_gain_check()->set_on_unstable("off"); });
+    const double period = period_flag.value_or(cfg.gain_sample_period_s);
     const supervisor::GainCheckReport report = supervisor::check_gains(cfg, period);
     std::vector<supervisor::GainScan> scans;
     if (scan) {
@@ -279,12 +281,14 @@ int main(int argc, char** argv) {
       "linearizes the arm along the reference (docs/method.md, \"Gains and the arm's effective "
       "inertia\").");
   std::string gains_file;
-  double gains_period = 0.1;
+  std::optional<double> gains_period;
   bool gains_scan = false;
   gains->add_option("SCENARIO", gains_file, "Scenario file")->required()->check(CLI::ExistingFile);
-  gains->add_option("--sample-period-s", gains_period, "Linearize the reference this often")
-      ->check(CLI::Range(0.001, 10.0))
-      ->capture_default_str();
+  gains
+      ->add_option("--sample-period-s", gains_period,
+                   "Linearize the reference this often (default: the scenario's "
+                   "gain_check.sample_period_s, 0.1 s unless it says)")
+      ->check(CLI::Range(0.001, 10.0));
   gains->add_flag("--scan", gains_scan,
                   "Also scan the triple-pole design over scales of ω on each inertia");
 

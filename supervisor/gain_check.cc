@@ -70,6 +70,7 @@ GainCheckReport check_gains(const RunConfig& cfg, double sample_period_s) {
       return r;
     }
   }
+  r.sample_period_s = sample_period_s;
   r.payloads_kg.push_back(cfg.plant.initial_payload_kg);
   for (const EventSpec& e : cfg.plant.events) r.payloads_kg.push_back(e.value);
   const LoopStability loops = loops_of(cfg, r.payloads_kg, sample_period_s);
@@ -151,7 +152,8 @@ std::string format_gain_report(const RunConfig& cfg, const GainCheckReport& repo
   };
   std::string s = fmt("%d joints, dt = %g s, payloads", cfg.joint_count(), cfg.dt());
   for (const double p : report.payloads_kg) s += fmt(" %g", p);
-  s += " kg\n\njoint  controller         omega  J design   M_jj min..max       1/(M^-1)_jj "
+  s += fmt(" kg, the reference every %g s", report.sample_period_s);
+  s += "\n\njoint  controller         omega  J design   M_jj min..max       1/(M^-1)_jj "
        "min..max  "
        "M_jj/eff  min dG/dq\n";
   for (int j = 0; j < cfg.joint_count(); ++j) {

@@ -16,6 +16,7 @@ struct GainCheckReport {
   bool checked = false;
   std::string not_checked_because;  // when !checked
   std::vector<double> payloads_kg;  // the payloads checked: the initial one and each event's
+  double sample_period_s = 0;       // the reference linearized this often [s]
   std::vector<JointInertiaRange> inertia;
   LoopStabilityResult worst;  // of the gains as given
   // When unstable and every joint's gains are a pole placement on ω (no K1..K3 set by hand): the

@@ -35,7 +35,7 @@ void check_run_gains(const contract::ScenarioSource& source, const RunConfig& cf
   const std::string mode = rd.read<std::string>(kOnUnstable);
   if (mode == "off") return;
   if (mode != "refuse") rd.fail(kOnUnstable, "unknown value '" + mode + "' (refuse or off)");
-  const GainCheckReport report = check_gains(cfg, rd.read<double>(kGainSamplePeriod));
+  const GainCheckReport report = check_gains(cfg, cfg.gain_sample_period_s);
   if (report.stable()) return;
   const ControllerSpec& lead =
       cfg.controllers[static_cast<std::size_t>(report.worst.leading_joint)];
@@ -114,6 +114,9 @@ RunConfig resolve_run_config(const contract::ScenarioSource& source, GainCheckOn
   cfg.transient_s = rd.read<double>(kTransient);
   cfg.settle_band_rad = rd.read<double>(kSettleBand);
   cfg.expect = resolve_expectations(source, cfg);
+  cfg.gain_sample_period_s =
+      ParamReader(source.check(), s.gain_check(), "gain_check", {s.duration_s(), cfg.joint_count()})
+          .read<double>(kGainSamplePeriod);
   if (gains == GainCheckOnLoad::kCheck) check_run_gains(source, cfg);
   return cfg;
 }

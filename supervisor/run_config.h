@@ -28,8 +28,9 @@ struct RunConfig : contract::RunBasics {
   plant::PlantConfig plant;
   std::vector<controller::ControllerSpec> controllers;  // one per joint
   double transient_s = 0.5;                             // metrics after the transient [s]
-  double settle_band_rad = 0.01;  // settling: |e| stays within this band [rad]
-  Expectations expect;            // what the run must reach (supervisor/verdict.h judges it)
+  double settle_band_rad = 0.01;      // settling: |e| stays within this band [rad]
+  Expectations expect;                // what the run must reach (supervisor/verdict.h judges it)
+  double gain_sample_period_s = 0.1;  // gain_check.sample_period_s: the check's reference poses [s]
 
   std::string controller_label() const;  // one label, or "a,b" when joints differ
 };

@@ -159,5 +159,17 @@ TEST(GainCheck, AnUnknownModeIsRefused) {
   }
 }
 
+TEST(GainCheck, TheSamplePeriodIsTheScenariosAndTheReportSaysIt) {
+  const RunConfig dflt = parse_scenario(text_of("payload"), "p.textproto");
+  EXPECT_EQ(dflt.gain_sample_period_s, 0.1);
+  const RunConfig cfg = parse_scenario(
+      text_of("payload"), "p.textproto", std::nullopt,
+      [](scenario::Scenario& s) { s.mutable_gain_check()->set_sample_period_s(0.7); });
+  EXPECT_EQ(cfg.gain_sample_period_s, 0.7);
+  const GainCheckReport r = check_gains(cfg, cfg.gain_sample_period_s);
+  EXPECT_EQ(r.sample_period_s, 0.7);
+  EXPECT_THAT(format_gain_report(cfg, r, {}), HasSubstr("kg, the reference every 0.7 s\n"));
+}
+
 }  // namespace
 }  // namespace armloop::supervisor

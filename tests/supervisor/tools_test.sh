@@ -80,4 +80,14 @@ for mode in inprocess lockstep; do
     || fail "$mode, --out: $(cat "$tmp/err.txt")"
   (( SECONDS - start <= 2 )) || fail "$mode: refused only after $((SECONDS - start)) s"
 done
-echo "tools: diff, sweep and --out checks passed"
+# --- gains: the scenario's sample period, unless the flag replaces it; exit 0 stable, 1 not ----
+sed 's/^gain_check .*//' "$scen/arm3-payload-fixed_pid.textproto" > "$tmp/gains.textproto"
+echo 'gain_check { sample_period_s: 0.7 }' >> "$tmp/gains.textproto"
+"$bin" gains "$tmp/gains.textproto" > "$tmp/gains.txt" || fail "gains: exit $?"
+grep -q "the reference every 0.7 s" "$tmp/gains.txt" || fail "gains: $(head -1 "$tmp/gains.txt")"
+"$bin" gains "$tmp/gains.textproto" --sample-period-s 0.2 > "$tmp/gains.txt" || fail "gains: exit $?"
+grep -q "the reference every 0.2 s" "$tmp/gains.txt" || fail "gains --sample-period-s: $(head -1 "$tmp/gains.txt")"
+rc=0
+"$bin" gains "$scen/arm6-payload-fixed_pid.textproto" > "$tmp/gains.txt" || rc=$?
+[[ $rc -eq 1 ]] || fail "gains of the direct-drive 6-link arm: exit $rc, expected 1 (unstable)"
+echo "tools: diff, sweep, gains and --out checks passed"
