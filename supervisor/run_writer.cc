@@ -3,6 +3,7 @@
 #include <openssl/evp.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,11 +20,14 @@
 namespace armloop::supervisor {
 namespace {
 
-// %.17g: doubles round-trip exactly, so records can be compared bit for bit.
+// %.17g: doubles round-trip exactly, so records can be compared bit for bit. std::to_chars with
+// precision 17 prints what printf's %.17g prints (the standard says "as if by printf"; nan, inf
+// and signs alike) without the locale and format parsing (scripts/bench-python: the 40 s
+// scenario's run with its files 283 -> 162 ms, docs/performance.md).
 void put(std::string& line, double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  line += buf;
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  line.append(buf, ec == std::errc() ? end : buf);
 }
 
 std::ofstream open_out(const std::string& path, std::ios::openmode mode = std::ios::out) {
