@@ -1,7 +1,7 @@
 // The load-time stability check's linear model against the plant itself: the growth rate of a
 // simulated closed loop (the RK4 plant and the PID law the controllers run, none of the check's
-// code) is the spectral radius the check computes; and the inertias it tabulates are the
-// two-link arm's closed forms.
+// code) is the spectral radius the check computes, on one link and on the coupled two-link arm;
+// and the inertias it tabulates are the two-link arm's closed forms.
 #include "supervisor/loop_stability.h"
 
 #include <gtest/gtest.h>
@@ -110,6 +110,40 @@ TEST(LoopStability, TheSpectralRadiusIsTheSimulatedLoopsGrowth) {
     EXPECT_NEAR(std::log(measured), std::log(r.spectral_radius), c.tolerance)
         << "designed on " << c.on << " J: radius " << r.spectral_radius << ", simulated "
         << measured;
+    EXPECT_EQ(r.stable(), measured < 1.0) << c.on;
+  }
+}
+
+TEST(LoopStability, TheCoupledTwoLinkArmsRadiusIsItsSimulatedGrowth) {
+  // The paper's arm (section V: l = 0.5 m, 10 and 8 kg) at rest under gravity: the joints are
+  // coupled through M's off-diagonal and gravity's cross terms, so no joint's loop is alone.
+  plant::ArmParams arm;
+  arm.link_lengths = {0.5, 0.5};
+  arm.link_masses = {10.0, 8.0};
+  arm.gravity = 9.81;
+  const contract::Reference ref = still({-1.0, 0.8});
+  const LoopStability loops(arm, ref, 1.0, {0.0}, 0.5);
+  const double dt = arm.dt;
+  // Each joint's PID placed on (scale ×) its M_jj at the pose, for the one-link test's distinct
+  // poles, -5 ± 30j and -20 rad/s (a repeated pole's k·λ^k would bias the simulated growth).
+  const auto design = [&](double jd) {
+    return PidGains(-jd * 1125.0, -jd * 18500.0 * dt, -jd * 30.0 / dt);
+  };
+  struct Case {
+    double on, tolerance;  // design inertia's scale of M_jj; of the log growth per step
+  };
+  for (const Case& c : {Case{1.0, 2e-4},      // on M_jj: stable, the coupling shifts the poles
+                        Case{0.5, 2e-4},      // on half: unstable
+                        Case{8.0, 0.005}}) {  // on 8 M_jj: unstable here (M_jj is 2.6x
+                                              // the effective inertia): beyond what dt allows
+    std::vector<PidGains> g;
+    for (int j = 0; j < 2; ++j) {
+      g.push_back(design(c.on * loops.inertia()[static_cast<std::size_t>(j)].diagonal_max));
+    }
+    const LoopStabilityResult r = loops.check(g);
+    const double measured = simulated_growth(arm, ref, g, 600);
+    EXPECT_NEAR(std::log(measured), std::log(r.spectral_radius), c.tolerance)
+        << "on " << c.on << " M_jj: radius " << r.spectral_radius << ", simulated " << measured;
     EXPECT_EQ(r.stable(), measured < 1.0) << c.on;
   }
 }
