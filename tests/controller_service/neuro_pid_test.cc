@@ -374,6 +374,32 @@ TEST(NeuroPidGainTest, GainsBeyondTheFreeBandLeakBackToIt) {
   EXPECT_EQ(np.guard_events(), 0u);
 }
 
+TEST(NeuroPidGainTest, GainsWithinTheFreeBandAreNotTouchedByTheLeakage) {
+  // The same adaptation with and without the leakage, on a reference gentle enough that every
+  // θ_s stays within M0 = 1: the gains agree bit for bit at every step (the leakage acts only
+  // beyond the band), and they did adapt.
+  NeuroPidParams p = normalized();
+  p.stop_rule = StopRule::kNever;
+  NeuroPidParams unleaked_p = p;
+  unleaked_p.gain_leak_time_s = 0.0;
+  NeuroPid leaked(p), unleaked(unleaked_p);
+  SyntheticJoint a, b;
+  double theta_max = 0.0;
+  for (std::uint64_t k = 0; k < 3000; ++k) {
+    JointInput in_a = a.input(k), in_b = b.input(k);
+    const double t = static_cast<double>(k) * p.dt, t_next = t + p.dt;
+    in_a.q_d = in_b.q_d = 0.3 * std::sin(2.0 * t);
+    in_a.q_d_next = in_b.q_d_next = 0.3 * std::sin(2.0 * t_next);
+    a.apply(leaked.step(in_a).u);
+    b.apply(unleaked.step(in_b).u);
+    ASSERT_EQ(leaked.learned().theta, unleaked.learned().theta) << "step " << k;
+    ASSERT_EQ(leaked.learned().gains, unleaked.learned().gains) << "step " << k;
+    theta_max = std::max(theta_max, leaked.learned().theta.cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(theta_max, 0.2);               // it adapted: up to 0.28 here
+  EXPECT_LE(theta_max, p.gain_leak_free);  // within the band throughout
+}
+
 TEST(NeuroPidGainTest, RelativeGainsStayWithinTheProjectionBounds) {
   // Descent sign, relative gains K = K0 ⊙ (1 + θ), adapting at every step (stop rule never) on
   // ±0.5 rad reference steps: θ is driven into both bounds (the projection must act) and never
