@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 #include <google/protobuf/util/json_util.h>
 
@@ -20,15 +21,7 @@
 namespace armloop::supervisor {
 namespace {
 
-// %.17g: doubles round-trip exactly, so records can be compared bit for bit. std::to_chars with
-// precision 17 prints what printf's %.17g prints (the standard says "as if by printf"; nan, inf
-// and signs alike) without the locale and format parsing (scripts/bench-python: the 40 s
-// scenario's run with its files 283 -> 162 ms, docs/performance.md).
-void put(std::string& line, double v) {
-  char buf[32];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-  line.append(buf, ec == std::errc() ? end : buf);
-}
+void put(std::string& line, double v) { append_csv_number(line, v); }
 
 std::ofstream open_out(const std::string& path, std::ios::openmode mode = std::ios::out) {
   std::ofstream out(path, mode);
@@ -116,6 +109,18 @@ void write_events(const std::string& path, const RunRecord& rec) {
 }
 
 }  // namespace
+
+// %.17g: doubles round-trip exactly, so records can be compared bit for bit. std::to_chars with
+// precision 17 prints what printf's %.17g prints (the standard says "as if by printf"; nan, inf
+// and signs alike) without the locale and format parsing (scripts/bench-python: the 40 s
+// scenario's run with its files 283 -> 162 ms, docs/performance.md).
+void append_csv_number(std::string& line, double v) {
+  char buf[32];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
+  // 24 characters at most (-2.2250738585072014e-308); a record must never get an empty field.
+  if (ec != std::errc()) throw std::logic_error("record.csv: a number does not fit 32 characters");
+  line.append(buf, end);
+}
 
 RecordInfo record_info(const RunConfig& cfg, const std::string& mode,
                        const std::vector<std::string>& labels) {

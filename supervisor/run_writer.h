@@ -23,6 +23,8 @@ std::string record_csv_header(int joint_count);
 // The number of record.csv's columns for n joints, and one row's values in the header's order
 // (adapt as 0 or 1): what record.csv prints and the Python API hands out as arrays.
 std::size_t record_row_width(int joint_count);
+// Appends v as record.csv prints every number: what printf's %.17g prints (doubles round-trip).
+void append_csv_number(std::string& line, double v);
 void record_row_values(const StepRow& step, const JointRow* joints, int joint_count, double* out);
 // sensitivity.csv's header (t; sens_true per joint): the in-process analysis probe, the plant's
 // ∂q(k+1)/∂u(k), which needs a copy of the plant and so exists in-process only.

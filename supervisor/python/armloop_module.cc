@@ -278,7 +278,7 @@ PYBIND11_MODULE(_armloop, m) {
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
                 if (!progress.is_none()) progress(done, total);
               },
-              [&](std::size_t i) { return "scenario " + std::to_string(i); });
+              [&](std::size_t i) { return "run " + std::to_string(i); });
         }
         return summaries;
       },

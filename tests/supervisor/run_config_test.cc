@@ -56,6 +56,7 @@ TEST(RunConfigTest, EveryShippedScenarioLoads) {
   int count = 0;
   for (const auto& entry : fs::directory_iterator(kScenarios)) {
     if (entry.path().extension() != ".textproto") continue;
+    if (entry.path().filename().string().front() == '.') continue;  // hidden: not shipped
     EXPECT_NO_THROW(load_scenario(entry.path().string())) << entry.path();
     ++count;
   }

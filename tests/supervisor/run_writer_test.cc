@@ -3,6 +3,11 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -66,6 +71,49 @@ TEST(RunWriter, TheSensitivityProbeIsAFileOfItsOwn) {
 
 TEST(RunWriter, ColumnsJsonIsTheSameBytesEveryTime) {
   EXPECT_EQ(record_columns_json(2), record_columns_json(2));
+}
+
+// record.csv's numbers are printed by std::to_chars (precision 17) since 2026-12-22, by
+// snprintf("%.17g") before: the same characters, so that records made before and after compare
+// byte for byte. Specials, extremes, and 2·10^5 values of random bits and of random magnitudes.
+TEST(RunWriter, NumbersPrintAsPrintfsPercent17g) {
+  using limits = std::numeric_limits<double>;
+  std::vector<double> values = {0.0,
+                                -0.0,
+                                1.0,
+                                -1.57,
+                                0.1,
+                                1e-300,
+                                limits::denorm_min(),
+                                -limits::denorm_min(),
+                                limits::min(),
+                                limits::max(),
+                                -limits::max(),
+                                limits::infinity(),
+                                -limits::infinity(),
+                                std::nan(""),
+                                -std::nan(""),
+                                123456789012345678.0,
+                                2.5e-5,
+                                1e16,
+                                1e17,
+                                9.999999999999999e22};
+  std::mt19937_64 rng(22);
+  for (int i = 0; i < 100000; ++i) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    values.push_back(v);
+    values.push_back(
+        std::ldexp(static_cast<double>(rng() % 1000003) / 7.0, static_cast<int>(rng() % 80) - 40));
+  }
+  for (const double v : values) {
+    char expected[64];
+    std::snprintf(expected, sizeof expected, "%.17g", v);
+    std::string line;
+    append_csv_number(line, v);
+    ASSERT_EQ(line, expected);
+  }
 }
 
 }  // namespace

@@ -8,6 +8,8 @@ import subprocess
 import sys
 import tempfile
 import threading
+import time
+import warnings
 
 from . import _locations
 from .errors import RunFailed
@@ -26,25 +28,30 @@ def launcher_path():
 
 def _scenario_file(sc):
     """(path, temporary): the scenario's own file when its bytes are the text, else the text in a
-    new file of the folder its relative paths are taken from (the original file's; the working
-    directory for "<text>" and "<dict>"), or of the temporary folder when that one is not
-    writable."""
+    new hidden file of the folder its relative paths are taken from (the original file's; the
+    working directory for "<text>" and "<dict>"). When that folder cannot be written, the file
+    goes to the temporary folder, with a warning: relative paths in it then do not resolve."""
     if os.path.isfile(sc.path):
         with open(sc.path, "rb") as f:
             if f.read() == sc.text.encode("utf-8"):
                 return sc.path, False
     original = sc.path[: -len(" (modified)")] if sc.path.endswith(" (modified)") else sc.path
-    folder = os.path.dirname(original) if not original.startswith("<") else "."
-    prefix = ".armloop-" + re.sub(r"[^\w.-]", "_", sc.name) + "-"
-    for where in (folder or ".", tempfile.gettempdir()):
-        try:
-            fd, path = tempfile.mkstemp(prefix=prefix, suffix=".textproto", dir=where)
-        except OSError:
-            continue
+    folder = (os.path.dirname(original) or ".") if not original.startswith("<") else "."
+    prefix = ".armloop-" + re.sub(r"[^\w.-]", "_", sc.name)[:40] + "-"
+    try:
+        fd, path = tempfile.mkstemp(prefix=prefix, suffix=".textproto", dir=folder)
+    except OSError as e:
+        warnings.warn(f"cannot write the changed scenario into {folder} ({e.strerror}): it goes "
+                      "to the temporary folder, where its relative paths (load_weights) do not "
+                      "resolve", RuntimeWarning, stacklevel=3)
+        fd, path = tempfile.mkstemp(prefix=prefix, suffix=".textproto")
+    try:
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(sc.text)
-        return path, True
-    raise OSError(f"no folder to write the scenario {sc.name!r} for the launcher")
+    except BaseException:
+        os.unlink(path)
+        raise
+    return path, True
 
 
 def _stamp(path):
@@ -66,7 +73,8 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
     the launcher's summary to stdout.
 
     Ctrl-C (KeyboardInterrupt) is passed to the launcher, which stops every process of the run by
-    PID; it is re-raised once they are gone (after 30 s, the launcher's process group is killed).
+    PID; it is re-raised once they are gone (after 30 s, or at a second Ctrl-C, the launcher and
+    its processes are killed by PID).
     ``timeout_s`` does the same to a run that takes longer, raising TimeoutError. A run that ran
     but went wrong is returned with its verdict; a run the launcher refused or could not make
     (exit 2: a bad flag or scenario; or no record written) raises RunFailed with its message."""
@@ -79,6 +87,13 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
     callback = _progress_bar if progress is True else (progress or None)
     before = {f: _stamp(os.path.join(out, f)) for f in ("summary.json", "record.pb")}
     path, temporary = _scenario_file(sc)
+    last = [None]
+    if callback is not None:
+        user = callback
+
+        def callback(step, steps):  # noqa: F811 - the user's, with the last step kept
+            last[0] = (step, steps)
+            user(step, steps)
     try:
         cmd = [launcher_path(), "run", "--mode", mode, path, "--out", out,
                "--domain", str(domain), "--profile", profile,
@@ -91,6 +106,8 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
     finally:
         if temporary:
             os.unlink(path)
+        if progress is True and last[0] and last[0][0] < last[0][1]:
+            sys.stderr.write("\n")  # the bar's line ended by a run that stopped short
     if print_summary:
         sys.stdout.write(summary)
     written = any(_stamp(os.path.join(out, f)) not in (None, before[f]) for f in before)
@@ -101,13 +118,13 @@ def run_distributed(scenario, out=None, *, mode="lockstep", domain=0, profile="d
 
 
 def _launch(cmd, callback, timeout_s, what):
-    """Runs the launcher in a process group of its own (Ctrl-C reaches it from here only, once);
-    returns (exit code, its stderr's warnings and errors, its stdout)."""
+    """Runs the launcher (in this process group: Ctrl-C at a terminal, or a signal to the group,
+    reaches it and its processes too); returns (exit code, its stderr's warnings and errors, its
+    stdout)."""
     messages, summary, failure = [], [], []
     proc = None
     try:
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                start_new_session=True)
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
         def pump_stderr():  # always drained, so that no process blocks on a full pipe
             for line in proc.stderr:
@@ -117,7 +134,6 @@ def _launch(cmd, callback, timeout_s, what):
                         callback(int(m.group(1)), int(m.group(2)))
                     except BaseException as e:  # noqa: B902 - raised again in the caller
                         failure.append(e)
-                        proc.send_signal(signal.SIGINT)
                 elif not (callback and _INFO_LINE.search(line)):
                     messages.append(line)
                     sys.stderr.write(line)
@@ -126,11 +142,19 @@ def _launch(cmd, callback, timeout_s, what):
                  threading.Thread(target=lambda: summary.extend(proc.stdout), daemon=True)]
         for p in pumps:
             p.start()
-        try:
-            proc.wait(timeout=timeout_s)
-        except subprocess.TimeoutExpired:
-            _stop(proc)
-            raise TimeoutError(f"{what} did not end within {timeout_s} s: stopped") from None
+        deadline = None if timeout_s is None else time.monotonic() + timeout_s
+        while True:
+            try:
+                proc.wait(timeout=0.1)
+                break
+            except subprocess.TimeoutExpired:
+                if failure:
+                    _stop(proc)
+                    break
+                if deadline is not None and time.monotonic() > deadline:
+                    _stop(proc)
+                    raise TimeoutError(f"{what} did not end within {timeout_s} s: "
+                                       "stopped") from None
         for p in pumps:
             p.join(timeout=5)
     except BaseException:  # Ctrl-C anywhere in here: stop the run first
@@ -142,16 +166,37 @@ def _launch(cmd, callback, timeout_s, what):
     return proc.returncode, "".join(messages), "".join(summary)
 
 
+def _descendants(pid):
+    """The PIDs of pid's descendants, from /proc (children before their own children)."""
+    parent = {}
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as f:
+                    parent[int(entry)] = int(f.read().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                pass
+    found, frontier = [], [pid]
+    while frontier:
+        children = [c for c, p in parent.items() if p in frontier]
+        found += children
+        frontier = children
+    return found
+
+
 def _stop(proc, grace_s=30):
     """SIGINT to the launcher (it stops its processes by PID and waits for them); after grace_s,
-    SIGKILL to its process group (the launcher and whatever it started that is still there)."""
+    or at a second Ctrl-C, SIGKILL to the launcher and each process it started, by PID."""
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
     try:
         proc.wait(timeout=grace_s)
-    except subprocess.TimeoutExpired:
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
+    except (subprocess.TimeoutExpired, KeyboardInterrupt) as e:
+        for pid in _descendants(proc.pid) + [proc.pid]:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
         proc.wait()
+        if isinstance(e, KeyboardInterrupt):
+            raise

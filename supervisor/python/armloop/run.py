@@ -116,6 +116,8 @@ def run(scenario, out=None, *, mode="inprocess", seed=None, figures=False, probe
                             probe, print_summary, tracked if callback else None)
     if callback and reported[0] != len(r["rows"]):  # the last step, once
         callback(len(r["rows"]), sc.steps)
+    if callback is _progress_bar and len(r["rows"]) < sc.steps:
+        sys.stderr.write("\n")  # the bar's line, ended by a run that stopped short
     summary = json.loads(r["summary_json"])
     n = r["joint_count"]
     sens = None

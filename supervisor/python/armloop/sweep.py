@@ -2,10 +2,11 @@
 
 import itertools
 import json
+import re
 import sys
 
 from . import _armloop as _core
-from .errors import ScenarioError
+from .errors import RunDirError, ScenarioError
 from .run import _as_scenario, _progress_bar
 
 __all__ = ["sweep", "SweepTable"]
@@ -31,8 +32,12 @@ class SweepTable:
         return self.rows[i]
 
     def column(self, name):
+        """The column as a numpy array; None where a point's row lacks it (a list grid's point
+        that left that field alone). KeyError for a name no row has."""
         import numpy as np
 
+        if not any(name in r for r in self.rows):
+            raise KeyError(f"no column {name!r}; the table has {', '.join(self.columns())}")
         return np.array([r.get(name) for r in self.rows])
 
     def columns(self):
@@ -107,8 +112,15 @@ def sweep(base, grid, *, workers=0, progress=None):
             shown[0] = done
             callback(done, total)
 
-    summaries = _core.run_many([(s.text, s.path) for s in scenarios], workers,
-                               changed if callback else None)
+    try:
+        summaries = _core.run_many([(s.text, s.path) for s in scenarios], workers,
+                                   changed if callback else None)
+    except RunDirError as e:  # a run that failed once running: "run I: why"
+        m = re.match(r"^run (\d+): (.*)$", str(e), re.S)
+        if not m:
+            raise
+        i = int(m.group(1))
+        raise RunDirError(f"grid point {i} ({points[i]}): {m.group(2)}") from None
     rows = []
     for point, text in zip(points, summaries):
         s = json.loads(text)

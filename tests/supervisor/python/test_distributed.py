@@ -4,6 +4,7 @@ interrupted, and Ctrl-C stopping every process of the run."""
 import filecmp
 import os
 import selectors
+import shutil
 import signal
 import subprocess
 import sys
@@ -148,13 +149,32 @@ def test_ctrl_c_stops_every_process_of_the_run(tmp_path, domain, scenarios):
 def test_a_changed_scenario_keeps_its_relative_paths(tmp_path, domain, scenarios):
     # generalization loads weights by a path relative to its file: the launcher gets the changed
     # text in a file of that folder (removed afterwards), so they resolve as in-process.
-    sc = armloop.Scenario.load(scenarios / "generalization.textproto").set("duration_s", 1.0)
-    before = set(os.listdir(scenarios))
+    folder = tmp_path / "scenarios"
+    shutil.copytree(scenarios / "weights", folder / "weights")
+    shutil.copy(scenarios / "generalization.textproto", folder)
+    sc = armloop.Scenario.load(folder / "generalization.textproto").set("duration_s", 1.0)
+    before = set(os.listdir(folder))
     run = armloop.run(sc, tmp_path / "run", mode="lockstep", domain=domain, progress=False)
     ref = armloop.run(sc, probe=False)
     assert run.verdict.status == "ok"
     np.testing.assert_array_equal(run.record.data, ref.record.data)
-    assert set(os.listdir(scenarios)) == before
+    assert set(os.listdir(folder)) == before
+    # A folder that cannot be written: the file goes to the temporary folder, with a warning,
+    # and the weights, relative to the original, are not found there (the launcher says so).
+    os.chmod(folder, 0o555)
+    try:
+        if os.access(folder, os.W_OK):  # root ignores the mode: a folder that is not there
+            os.chmod(folder, 0o755)
+            sc = armloop.Scenario.load(folder / "generalization.textproto").set("duration_s", 1.0)
+            shutil.rmtree(folder)
+        with pytest.warns(RuntimeWarning, match="relative paths"):
+            with pytest.raises(armloop.RunFailed) as e:
+                armloop.run(sc, tmp_path / "other", mode="lockstep", domain=domain,
+                            progress=False)
+        assert "nominal-paper-joint1.textproto" in str(e.value)
+    finally:
+        if folder.exists():
+            os.chmod(folder, 0o755)
 
 
 def test_a_run_that_makes_no_record_is_not_the_previous_one(tmp_path, domain, scenarios,
